@@ -1,0 +1,1 @@
+# compare: the Loop-vs-spline harness (OpenSubdiv + Embree); built when both are enabled.

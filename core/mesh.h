@@ -1,0 +1,44 @@
+/* mesh.h (internal): the half-edge layout of a validated triangle mesh.
+ *
+ * Half-edge h = 3*t + k is corner k of triangle t going to corner k+1, so next,
+ * prev and face are arithmetic; twin, edge and the per-vertex outgoing half-edge
+ * are arrays. Triangles are consistently oriented (CCW seen from outside).
+ */
+#ifndef OSDM_INTERNAL_MESH_H
+#define OSDM_INTERNAL_MESH_H
+
+#include "osdm/osdm_mesh.h"
+
+struct osdm_mesh {
+    int nv;              /* vertices as given */
+    int nv_used;
+    int nf;              /* triangles */
+    int ne;              /* undirected edges */
+    int npoly;           /* input faces */
+    int nreoriented;     /* triangles whose orientation was flipped on input */
+    double *pos;         /* 3 * nv */
+    int *tri;            /* 3 * nf */
+    int *tri_poly;       /* nf: input face */
+    int *twin;           /* 3 * nf: opposite half-edge, -1 on the boundary */
+    int *he_edge;        /* 3 * nf: undirected edge id */
+    int *edge_he;        /* ne: one half-edge; the boundary one when the edge is on the boundary */
+    int *vert_he;        /* nv: outgoing half-edge; for a boundary vertex the one with twin -1; -1 if unused */
+    int ncomp;
+    int *tri_comp;       /* nf */
+    int *vert_comp;      /* nv, -1 for unused */
+    osdm_component_info *comp; /* ncomp */
+    int nloops;          /* boundary loops */
+    int *loop_offset;    /* nloops + 1 */
+    int *loop_he;        /* boundary half-edges (twin -1), each loop in order: dest of one is origin of the next */
+    int *loop_comp;      /* nloops */
+};
+
+static inline int osdm_he_next(int h) { return h - h % 3 + (h % 3 + 1) % 3; }
+static inline int osdm_he_prev(int h) { return h - h % 3 + (h % 3 + 2) % 3; }
+static inline int osdm_he_face(int h) { return h / 3; }
+static inline int osdm_he_origin(const osdm_mesh *m, int h) { return m->tri[h]; }
+static inline int osdm_he_dest(const osdm_mesh *m, int h) { return m->tri[osdm_he_next(h)]; }
+/* Next outgoing half-edge of the same vertex, counter-clockwise; -1 past a boundary. */
+static inline int osdm_he_rotate_ccw(const osdm_mesh *m, int h) { return m->twin[osdm_he_prev(h)]; }
+
+#endif

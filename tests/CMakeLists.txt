@@ -1,0 +1,39 @@
+# tests: every tests/test_*.c is a cmocka program linked to core; every
+# tests/test_*.cpp one linked to osd_manifold. Each is one CTest test.
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+set(OSDM_SHARED_MESHES ${PROJECT_SOURCE_DIR}/../shared/meshes)
+add_library(osdm_testlib STATIC testlib/test_meshes.c)
+target_include_directories(osdm_testlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testlib ${PROJECT_SOURCE_DIR}/core)
+target_link_libraries(osdm_testlib PUBLIC osdm_core)
+target_compile_definitions(osdm_testlib PUBLIC
+  OSDM_SHARED_MESHES="${OSDM_SHARED_MESHES}"
+  OSDM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  OSDM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+file(GLOB OSDM_C_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${OSDM_C_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE osdm_testlib osdm_core PkgConfig::CMOCKA)
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+
+file(GLOB OSDM_CXX_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${OSDM_CXX_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE osdm_testlib osd_manifold PkgConfig::CMOCKA)
+  if(OSDM_WITH_OPENMESH)
+    target_compile_definitions(${name} PRIVATE OSDM_HAVE_OPENMESH=1)
+    target_link_libraries(${name} PRIVATE OpenMeshCore)
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+
+# Command-line tests (exit codes, JSON) are shell scripts run against the built program.
+file(GLOB OSDM_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
+foreach(src ${OSDM_CLI_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME ${name} COMMAND sh ${src} $<TARGET_FILE:osdm> ${OSDM_SHARED_MESHES} ${PROJECT_SOURCE_DIR})
+endforeach()

@@ -1,0 +1,2 @@
+/* osdm.c: the command-line program (placeholder). */
+int main(void) { return 0; }

@@ -1,0 +1,17 @@
+#!/bin/sh
+# Installs the Debian packages osd_manifold builds against (DESIGN.md section 3).
+# Idempotent: quiet and fast when everything is already present.
+set -e
+PKGS="cmake make gcc g++ pkg-config libsuitesparse-dev libosd-dev libembree-dev \
+libopenmesh-dev libcmocka-dev libpng-dev libcjson-dev"
+missing=""
+for p in $PKGS; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+[ -z "$missing" ] && exit 0
+echo "setup: installing$missing" >&2
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq >/dev/null
+$SUDO apt-get install -y -qq --no-install-recommends $missing >/dev/null
