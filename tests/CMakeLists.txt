@@ -1,5 +1,6 @@
 # tests: every tests/test_*.c is a cmocka program linked to core; every
-# tests/test_*.cpp one linked to osd_manifold. Each is one CTest test.
+# tests/test_*.cpp one linked to osd_manifold (test_om_*.cpp only with OpenMesh).
+# Each is one CTest test.
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 set(OSDM_SHARED_MESHES ${PROJECT_SOURCE_DIR}/../shared/meshes)
 add_library(osdm_testlib STATIC testlib/test_meshes.c)
@@ -21,6 +22,9 @@ endforeach()
 file(GLOB OSDM_CXX_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${OSDM_CXX_TESTS})
   get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "^test_om_" AND NOT OSDM_WITH_OPENMESH)
+    continue() # test_om_*: checks against OpenMesh, only in builds with it
+  endif()
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE osdm_testlib osd_manifold PkgConfig::CMOCKA)

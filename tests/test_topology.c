@@ -8,7 +8,9 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "osdm/osdm_io.h"
 #include "test_meshes.h"
 #include "topology.h"
 
@@ -163,6 +165,78 @@ static void test_holed_torus(void **s)
     expect_topology(&t, 1, 1, 3, -3, 4);
 }
 
+
+/* The shared test meshes: counts from ../shared/meshes/README.md. */
+typedef struct shared_case {
+    const char *name;
+    int v, f, genus, loops;
+} shared_case;
+
+static const shared_case shared_cases[] = {
+    {"spot.obj", 2930, 5856, 0, 0},      {"bunny.off", 3485, 6966, 0, 0},
+    {"torus.off", 1200, 2400, 1, 0},     {"knot.obj", 1440, 2880, 1, 0},
+    {"rocker_arm.off", 800, 1600, 1, 0}, {"eight.off", 766, 1536, 2, 0},
+    {"3holes.off", 3596, 7200, 3, 0},    {"fertility.off", 4494, 9000, 4, 0},
+    {"eight.hole.off", 765, 1530, 2, 1}, {"face.off", 1180, 2000, 0, 1},
+    {"decimated-knight.off", 502, 1000, 0, 0},
+};
+
+static osdm_status read_shared(const char *name, osdm_mesh_arrays *a, osdm_error *err)
+{
+    char path[1024];
+    tm_shared_path(name, path, sizeof path);
+    size_t n = strlen(name);
+    if (n > 4 && !strcmp(name + n - 4, ".obj")) return osdm_read_obj(path, NULL, a, err);
+    return osdm_read_off(path, NULL, a, err);
+}
+
+static void test_shared_meshes(void **s)
+{
+    (void)s;
+    for (size_t i = 0; i < sizeof shared_cases / sizeof shared_cases[0]; ++i) {
+        const shared_case *c = &shared_cases[i];
+        osdm_mesh_arrays a;
+        osdm_error err = {0, ""};
+        if (read_shared(c->name, &a, &err)) fail_msg("%s: %s", c->name, err.message);
+        osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
+        osdm_mesh *m = NULL;
+        if (osdm_mesh_create(&d, &m, &err)) fail_msg("%s: %s", c->name, err.message);
+        osdm_component_info t = osdm_mesh_totals(m);
+        print_message("%-22s V %5d E %5d F %5d genus %d loops %d components %d\n", c->name, t.vertices,
+                      t.edges, t.faces, t.genus, t.boundary_loops, osdm_mesh_num_components(m));
+        assert_int_equal(t.vertices, c->v);
+        assert_int_equal(t.faces, c->f);
+        assert_int_equal(t.genus, c->genus);
+        assert_int_equal(t.boundary_loops, c->loops);
+        assert_int_equal(osdm_mesh_num_components(m), 1);
+        check_homology(m, 2 * c->genus + (c->loops > 0 ? c->loops - 1 : 0));
+        osdm_mesh_destroy(m);
+        osdm_mesh_arrays_free(&a);
+    }
+}
+
+static void test_shared_bad_meshes(void **s)
+{
+    (void)s;
+    struct { const char *name; osdm_status st; } bad[] = {
+        {"bad/moebius.obj", OSDM_ERR_NONORIENTABLE},
+        {"bad/hourglass_ico.obj", OSDM_ERR_NONMANIFOLD_VERTEX},
+        {"bad/cow-pinched.obj", OSDM_ERR_NONMANIFOLD_VERTEX},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        osdm_mesh_arrays a;
+        osdm_error err = {0, ""};
+        if (read_shared(bad[i].name, &a, &err)) fail_msg("%s: %s", bad[i].name, err.message);
+        osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
+        osdm_mesh *m = NULL;
+        osdm_status st = osdm_mesh_create(&d, &m, &err);
+        print_message("%-22s -> %s: %s\n", bad[i].name, osdm_status_name(st), err.message);
+        assert_int_equal(st, bad[i].st);
+        assert_null(m);
+        osdm_mesh_arrays_free(&a);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -171,6 +245,7 @@ int main(void)
         cmocka_unit_test(test_triple_torus), cmocka_unit_test(test_disk),
         cmocka_unit_test(test_annulus),      cmocka_unit_test(test_grid),
         cmocka_unit_test(test_two_components), cmocka_unit_test(test_holed_torus),
+        cmocka_unit_test(test_shared_meshes), cmocka_unit_test(test_shared_bad_meshes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -77,36 +77,50 @@ test_mesh tm_torus(int nu, int nv, double R, double r)
 
 test_mesh tm_torus_chain(int g, int nu, int nv)
 {
-    /* Torus i (mirrored for odd i) loses quad (0,0) (to torus i-1) and quad (nu/2,0) (to i+1). */
+    /* Tori side by side along x, odd ones mirrored (and their triangles reversed, so
+     * the surface stays consistently oriented). Neighbours are joined by a short tube
+     * between the quads (0, 0) that face each other, after removing those quads; the
+     * far side of torus i (i > 0, even) uses quad (nu/2, 0). */
     const double R = 2, r = 0.7;
     test_mesh one = tm_torus(nu, nv, R, r);
     int per = one.nv;
     test_mesh t = tm_alloc(g * per, g * one.nf + (g - 1) * 8);
     int k = 0;
     for (int i = 0; i < g; ++i) {
+        int mirrored = i % 2;
         for (int v = 0; v < per; ++v) {
             double *p = t.pos + 3 * (i * per + v);
             const double *q = one.pos + 3 * v;
-            set3(p, (i % 2 ? -q[0] : q[0]) + i * 2 * (R + r) * 1.02, q[1], q[2]);
+            /* Unmirrored tori face +x with quad 0, mirrored ones face -x with it. */
+            set3(p, (mirrored ? -q[0] : q[0]) + (i / 2) * 4 * (R + r) * 1.02 + mirrored * 2 * (R + r) * 1.02,
+                 q[1], q[2]);
         }
         for (int f = 0; f < one.nf; ++f) {
             int quad = f / 2, qi = quad / nv, qj = quad % nv;
-            int hole_prev = i > 0 && qi == 0 && qj == 0;
-            int hole_next = i + 1 < g && qi == nu / 2 && qj == 0;
-            if (hole_prev || hole_next) continue;
-            tri3(t.tri + 3 * k++, one.tri[3 * f] + i * per, one.tri[3 * f + 1] + i * per,
-                 one.tri[3 * f + 2] + i * per);
+            /* Hole towards the right neighbour: quad 0 if unmirrored, nu/2 if mirrored;
+             * towards the left neighbour: the other one. */
+            int right_q = mirrored ? nu / 2 : 0, left_q = mirrored ? 0 : nu / 2;
+            int hole = (qj == 0) && ((i + 1 < g && qi == right_q) || (i > 0 && qi == left_q));
+            if (hole) continue;
+            int a = one.tri[3 * f] + i * per, b = one.tri[3 * f + 1] + i * per, c = one.tri[3 * f + 2] + i * per;
+            if (mirrored) tri3(t.tri + 3 * k++, a, c, b);
+            else tri3(t.tri + 3 * k++, a, b, c);
         }
     }
     for (int i = 0; i + 1 < g; ++i) {
-        int q0 = nu / 2, q1 = q0 + 1;
-        int a[4] = {q0 * nv, q1 * nv, q1 * nv + 1, q0 * nv + 1};
-        int b[4] = {0, nv, nv + 1, 1};
+        int qa = i % 2 ? nu / 2 : 0, qb = i % 2 ? nu / 2 : 0; /* both tori use the same quad index */
+        int a[4] = {qa * nv, ((qa + 1) % nu) * nv, ((qa + 1) % nu) * nv + 1, qa * nv + 1};
+        int b[4] = {qb * nv, ((qb + 1) % nu) * nv, ((qb + 1) % nu) * nv + 1, qb * nv + 1};
         for (int s = 0; s < 4; ++s) {
             int a0 = a[s] + i * per, a1 = a[(s + 1) % 4] + i * per;
-            int b0 = b[(4 - s) % 4] + (i + 1) * per, b1 = b[(4 - s - 1 + 4) % 4] + (i + 1) * per;
-            tri3(t.tri + 3 * k++, a0, a1, b1);
-            tri3(t.tri + 3 * k++, a0, b1, b0);
+            int b0 = b[s] + (i + 1) * per, b1 = b[(s + 1) % 4] + (i + 1) * per;
+            if (i % 2) {
+                tri3(t.tri + 3 * k++, a0, b1, a1);
+                tri3(t.tri + 3 * k++, a0, b0, b1);
+            } else {
+                tri3(t.tri + 3 * k++, a0, a1, b1);
+                tri3(t.tri + 3 * k++, a0, b1, b0);
+            }
         }
     }
     t.nf = k;

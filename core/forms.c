@@ -1,0 +1,519 @@
+/* forms.c: holomorphic 1-forms of closed components of genus >= 1: cohomology
+ * basis, harmonic projection, Hodge star by the wedge system, selection by
+ * uniformity, face images, flips and zeros (DESIGN 4.3; see forms.h). */
+#include "forms.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+#include "harmonic.h"
+
+#define FORMS_PI 3.14159265358979323846
+
+static inline double he_sign(const osdm_mesh *m, int h) { return m->edge_he[m->he_edge[h]] == h ? 1.0 : -1.0; }
+/* Value of an edge 1-form along half-edge h. */
+static inline double form_at(const osdm_mesh *m, const double *w, int h) { return he_sign(m, h) * w[m->he_edge[h]]; }
+
+int osdm_holomorphic_eligible(const osdm_mesh *m, int c)
+{
+    return c >= 0 && c < m->ncomp && m->comp[c].boundary_loops == 0 && m->comp[c].genus >= 1;
+}
+
+void osdm_holomorphic_free(osdm_holomorphic *h)
+{
+    if (!h) return;
+    if (h->basis)
+        for (int i = 0; i < h->ncomp; ++i) free(h->basis[i]);
+    if (h->conjugate)
+        for (int i = 0; i < h->ncomp; ++i) free(h->conjugate[i]);
+    free(h->basis);
+    free(h->conjugate);
+    free(h->stats);
+    free(h->coefficients);
+    free(h->omega);
+    free(h->vertex_order);
+    free(h->sing);
+    memset(h, 0, sizeof *h);
+}
+
+/* Solves the dense n x n system a x = b (b: n x nrhs row-major, overwritten) by
+ * Gaussian elimination with partial pivoting; returns |det a|, 0 when singular. */
+static double dense_solve(double *a, double *b, int n, int nrhs)
+{
+    double det = 1;
+    for (int c = 0; c < n; ++c) {
+        int p = c;
+        for (int r = c + 1; r < n; ++r)
+            if (fabs(a[r * n + c]) > fabs(a[p * n + c])) p = r;
+        if (a[p * n + c] == 0) return 0;
+        if (p != c) {
+            for (int k = 0; k < n; ++k) { double s = a[c * n + k]; a[c * n + k] = a[p * n + k]; a[p * n + k] = s; }
+            for (int k = 0; k < nrhs; ++k) { double s = b[c * nrhs + k]; b[c * nrhs + k] = b[p * nrhs + k]; b[p * nrhs + k] = s; }
+        }
+        det *= a[c * n + c];
+        for (int r = c + 1; r < n; ++r) {
+            double f = a[r * n + c] / a[c * n + c];
+            if (f == 0) continue;
+            for (int k = c; k < n; ++k) a[r * n + k] -= f * a[c * n + k];
+            for (int k = 0; k < nrhs; ++k) b[r * nrhs + k] -= f * b[c * nrhs + k];
+        }
+    }
+    for (int c = n - 1; c >= 0; --c)
+        for (int k = 0; k < nrhs; ++k) {
+            double s = b[c * nrhs + k];
+            for (int j = c + 1; j < n; ++j) s -= a[c * n + j] * b[j * nrhs + k];
+            b[c * nrhs + k] = s / a[c * n + c];
+        }
+    return fabs(det);
+}
+
+/* Corner geometry of triangle t in its own 2-D frame: q[0] = 0, q[1] = (l0, 0), q[2]. */
+static void face_frame(const osdm_mesh *m, int t, double q[3][2])
+{
+    const double *p0 = m->pos + 3 * m->tri[3 * t], *p1 = m->pos + 3 * m->tri[3 * t + 1],
+                 *p2 = m->pos + 3 * m->tri[3 * t + 2];
+    double e0[3], e1[3];
+    for (int k = 0; k < 3; ++k) {
+        e0[k] = p1[k] - p0[k];
+        e1[k] = p2[k] - p0[k];
+    }
+    double l0 = sqrt(e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2]);
+    double x = (e1[0] * e0[0] + e1[1] * e0[1] + e1[2] * e0[2]) / l0;
+    double cx = e0[1] * e1[2] - e0[2] * e1[1], cy = e0[2] * e1[0] - e0[0] * e1[2], cz = e0[0] * e1[1] - e0[1] * e1[0];
+    double y = sqrt(cx * cx + cy * cy + cz * cz) / l0;
+    q[0][0] = 0; q[0][1] = 0;
+    q[1][0] = l0; q[1][1] = 0;
+    q[2][0] = x; q[2][1] = y;
+}
+
+static double angle_between(double ax, double ay, double bx, double by)
+{
+    return atan2(ax * by - ay * bx, ax * bx + ay * by);
+}
+
+/* ---- selection by uniformity ---- */
+typedef struct select_ctx {
+    int n, nf;
+    const double *S;   /* nf * n * n: per-face stretch forms */
+    const double *A;   /* nf areas */
+    double area;
+} select_ctx;
+
+/* U(c) and optionally its gradient. */
+static double uniformity_eval(const select_ctx *x, const double *c, double *grad)
+{
+    const int n = x->n;
+    double N = 0, D = 0;
+    double gN[16] = {0}, gD[16] = {0};
+    for (int f = 0; f < x->nf; ++f) {
+        const double *S = x->S + (size_t)f * n * n;
+        double Sc[16], s = 0;
+        for (int i = 0; i < n; ++i) {
+            double v = 0;
+            for (int j = 0; j < n; ++j) v += S[i * n + j] * c[j];
+            Sc[i] = v;
+            s += c[i] * v;
+        }
+        N += x->A[f] * s * s;
+        D += x->A[f] * s;
+        if (grad)
+            for (int i = 0; i < n; ++i) {
+                gN[i] += x->A[f] * 2 * s * 2 * Sc[i];
+                gD[i] += x->A[f] * 2 * Sc[i];
+            }
+    }
+    if (!(D > 0)) return INFINITY;
+    if (grad)
+        for (int i = 0; i < n; ++i) grad[i] = x->area * (gN[i] * D - 2 * N * gD[i]) / (D * D * D);
+    return x->area * N / (D * D) - 1;
+}
+
+static void normalise(double *c, int n)
+{
+    double s = 0;
+    for (int i = 0; i < n; ++i) s += c[i] * c[i];
+    s = sqrt(s);
+    for (int i = 0; i < n; ++i) c[i] /= s;
+}
+
+static double select_uniform(const select_ctx *x, double *best)
+{
+    const int n = x->n;
+    double best_u = INFINITY;
+    int nstart = n + n * (n - 1) / 2;
+    for (int st = 0; st < nstart; ++st) {
+        double c[16] = {0}, g[16], trial[16];
+        if (st < n) {
+            c[st] = 1;
+        } else {
+            int k = st - n, i = 0;
+            while (k >= n - 1 - i) { k -= n - 1 - i; ++i; }
+            c[i] = 1;
+            c[i + 1 + k] = 1;
+        }
+        normalise(c, n);
+        double u = uniformity_eval(x, c, g), step = 1;
+        for (int it = 0; it < 200 && isfinite(u); ++it) {
+            /* Project the gradient onto the sphere's tangent plane. */
+            double cg = 0, gn = 0;
+            for (int i = 0; i < n; ++i) cg += c[i] * g[i];
+            for (int i = 0; i < n; ++i) { g[i] -= cg * c[i]; gn += g[i] * g[i]; }
+            if (sqrt(gn) < 1e-12) break;
+            int accepted = 0;
+            for (int ls = 0; ls < 40; ++ls) {
+                for (int i = 0; i < n; ++i) trial[i] = c[i] - step * g[i];
+                normalise(trial, n);
+                double ut = uniformity_eval(x, trial, NULL);
+                if (ut < u - 1e-4 * step * gn) {
+                    memcpy(c, trial, sizeof(double) * (size_t)n);
+                    u = uniformity_eval(x, c, g);
+                    step *= 2;
+                    accepted = 1;
+                    break;
+                }
+                step *= 0.5;
+            }
+            if (!accepted) break;
+        }
+        if (u < best_u) {
+            best_u = u;
+            memcpy(best, c, sizeof(double) * (size_t)n);
+        }
+    }
+    return best_u;
+}
+
+/* ---- one component ---- */
+static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, int comp,
+                                   const osdm_holomorphic_options *opt, const double *given,
+                                   osdm_holomorphic *out, int slot, osdm_error *err)
+{
+    const int ne = m->ne, nf = m->nf;
+    osdm_conformal_stats *cs = &out->stats[slot];
+    const int g = m->comp[comp].genus, n = 2 * g;
+    cs->component = comp;
+    cs->genus = g;
+    if (n > 16) return osdm_fail(err, OSDM_ERR_UNSUPPORTED, "component %d: genus %d above the supported 8", comp, g);
+
+    /* 1. Cohomology basis dual to the generators. */
+    double *w = calloc((size_t)n * ne, sizeof *w);
+    double *conj = calloc((size_t)n * ne, sizeof *conj);
+    if (!w || !conj) { free(w); free(conj); return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory"); }
+    out->basis[slot] = w;
+    out->conjugate[slot] = conj;
+    int gi[16], k = 0;
+    for (int l = 0; l < hb->nloops; ++l)
+        if (hb->loop_comp[l] == comp) gi[k++] = l;
+    if (k != n) return osdm_fail(err, OSDM_ERR_NUMERICAL, "component %d: %d generators for genus %d", comp, k, g);
+    for (int j = 0; j < n; ++j)
+        for (int q = hb->dual_offset[gi[j]]; q < hb->dual_offset[gi[j] + 1]; ++q)
+            w[(size_t)j * ne + hb->dual_edge[q]] += hb->dual_sign[q];
+
+    /* 2.-3. Harmonic projection, wedge and inner products (harmonic.h). */
+    osdm_harmonic_result hr;
+    osdm_status st = osdm_harmonic_project(m, comp, opt ? opt->laplacian : OSDM_LAPLACIAN_AUTO, w, n, &hr, err);
+    if (st) return st;
+    cs->laplacian = hr.laplacian;
+    cs->negative_weights = hr.negative_weights;
+    cs->delaunay_flips = hr.flips;
+    cs->coclosed_residual = hr.coclosed_residual;
+    double periods[256];
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            double s = 0;
+            for (int q = hb->loop_offset[gi[i]]; q < hb->loop_offset[gi[i] + 1]; ++q)
+                s += hb->loop_sign[q] * w[(size_t)j * ne + hb->loop_edge[q]];
+            periods[i * n + j] = s;
+        }
+    {
+        double tmp[256], rhs[16] = {0};
+        memcpy(tmp, periods, sizeof(double) * (size_t)(n * n));
+        cs->period_det = dense_solve(tmp, rhs, n, 1);
+    }
+    /* A x_i = G_i: the conjugate *h_i = sum_k J_ki h_k. */
+    double Acopy[256], J[256], J2[256];
+    memcpy(Acopy, hr.wedge, sizeof(double) * (size_t)(n * n));
+    memcpy(J, hr.inner, sizeof(double) * (size_t)(n * n));
+    if (dense_solve(Acopy, J, n, n) == 0) {
+        osdm_harmonic_result_free(&hr);
+        return osdm_fail(err, OSDM_ERR_NUMERICAL, "component %d: wedge-product matrix is singular", comp);
+    }
+    cs->star_deviation = 0;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            double s = 0;
+            for (int q = 0; q < n; ++q) s += J[i * n + q] * J[q * n + j];
+            J2[i * n + j] = s + (i == j);
+            if (fabs(J2[i * n + j]) > cs->star_deviation) cs->star_deviation = fabs(J2[i * n + j]);
+        }
+    osdm_harmonic_result_free(&hr);
+    for (int i = 0; i < n; ++i)
+        for (int q = 0; q < n; ++q) {
+            double x = J[q * n + i];
+            if (x == 0) continue;
+            for (int e = 0; e < ne; ++e) conj[(size_t)i * ne + e] += x * w[(size_t)q * ne + e];
+        }
+    /* Closedness of every basis and conjugate form. */
+    cs->closed_residual = 0;
+    for (int t = 0; t < nf; ++t) {
+        if (m->tri_comp[t] != comp) continue;
+        for (int i = 0; i < 2 * n; ++i) {
+            const double *f = i < n ? w + (size_t)i * ne : conj + (size_t)(i - n) * ne;
+            double c = form_at(m, f, 3 * t) + form_at(m, f, 3 * t + 1) + form_at(m, f, 3 * t + 2);
+            if (fabs(c) > cs->closed_residual) cs->closed_residual = fabs(c);
+        }
+    }
+
+    /* 4. Selection: per-face stretch forms S_f = (G^T G + G*^T G*) / 2. */
+    double *coef = out->coefficients + cs->coef_offset;
+    int nfc = 0;
+    for (int t = 0; t < nf; ++t) nfc += m->tri_comp[t] == comp;
+    double *S = malloc(sizeof *S * (size_t)nfc * n * n), *A = malloc(sizeof *A * (size_t)nfc);
+    if (!S || !A) { free(S); free(A); return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory"); }
+    select_ctx sx = {n, nfc, S, A, 0};
+    for (int t = 0, fi = 0; t < nf; ++t) {
+        if (m->tri_comp[t] != comp) continue;
+        double q[3][2];
+        face_frame(m, t, q);
+        double gr[16][2], gc[16][2];
+        for (int i = 0; i < 2 * n; ++i) {
+            const double *f = i < n ? w + (size_t)i * ne : conj + (size_t)(i - n) * ne;
+            double a01 = form_at(m, f, 3 * t), a02 = -form_at(m, f, 3 * t + 2);
+            /* g . q1 = a01, g . q2 = a02 */
+            double gx = a01 / q[1][0], gy = (a02 - gx * q[2][0]) / q[2][1];
+            double *dst = i < n ? gr[i] : gc[i - n];
+            dst[0] = gx;
+            dst[1] = gy;
+        }
+        double *Sf = S + (size_t)fi * n * n;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j)
+                Sf[i * n + j] = 0.5 * (gr[i][0] * gr[j][0] + gr[i][1] * gr[j][1] + gc[i][0] * gc[j][0] + gc[i][1] * gc[j][1]);
+        A[fi] = 0.5 * q[1][0] * q[2][1];
+        sx.area += A[fi];
+        ++fi;
+    }
+    if (given) {
+        memcpy(coef, given, sizeof(double) * (size_t)n);
+        double u = uniformity_eval(&sx, coef, NULL);
+        cs->uniformity = isfinite(u) && u > 0 ? sqrt(u) : (isfinite(u) ? 0 : INFINITY);
+    } else {
+        double u = select_uniform(&sx, coef);
+        cs->uniformity = u > 0 ? sqrt(u) : 0;
+    }
+    free(S);
+    free(A);
+    if (!isfinite(cs->uniformity))
+        return osdm_fail(err, OSDM_ERR_NUMERICAL, "component %d: the selected holomorphic form vanishes", comp);
+
+    /* The chosen form. */
+    for (int e = 0; e < ne; ++e) {
+        if (m->tri_comp[osdm_he_face(m->edge_he[e])] != comp) continue;
+        double re = 0, im = 0;
+        for (int i = 0; i < n; ++i) {
+            re += coef[i] * w[(size_t)i * ne + e];
+            im += coef[i] * conj[(size_t)i * ne + e];
+        }
+        out->omega[2 * e] = re;
+        out->omega[2 * e + 1] = im;
+    }
+
+    /* 5. Face images: flips and angle distortion. */
+    double dsum = 0;
+    long long dn = 0;
+    cs->angle_distortion_max = 0;
+    cs->flipped_faces = 0;
+    for (int t = 0; t < nf; ++t) {
+        if (m->tri_comp[t] != comp) continue;
+        double z[3][2], q[3][2];
+        for (int c = 0; c < 3; ++c) {
+            int h = 3 * t + c;
+            double s = he_sign(m, h);
+            z[c][0] = s * out->omega[2 * m->he_edge[h]];
+            z[c][1] = s * out->omega[2 * m->he_edge[h] + 1];
+        }
+        if (z[0][0] * z[1][1] - z[0][1] * z[1][0] <= 0) cs->flipped_faces++;
+        face_frame(m, t, q);
+        for (int c = 0; c < 3; ++c) {
+            /* Angle at corner c: from edge c (outgoing) to the reverse of edge c-1 (incoming). */
+            int p = (c + 2) % 3;
+            double ia = angle_between(z[c][0], z[c][1], -z[p][0], -z[p][1]);
+            double ex = q[(c + 1) % 3][0] - q[c][0], ey = q[(c + 1) % 3][1] - q[c][1];
+            double fx = q[p][0] - q[c][0], fy = q[p][1] - q[c][1];
+            double oa = angle_between(ex, ey, fx, fy);
+            double d = fabs(ia - oa);
+            dsum += d;
+            ++dn;
+            if (d > cs->angle_distortion_max) cs->angle_distortion_max = d;
+        }
+    }
+    cs->angle_distortion_mean = dn ? dsum / (double)dn : 0;
+
+    /* 6. Zeros: winding of the outgoing edge images around each vertex. */
+    for (int v = 0; v < m->nv; ++v) {
+        if (m->vert_comp[v] != comp) continue;
+        int h0 = m->vert_he[v], h = h0;
+        double total = 0;
+        do {
+            int hp = osdm_he_prev(h);
+            double s1 = he_sign(m, h), s2 = -he_sign(m, hp);
+            double ax = s1 * out->omega[2 * m->he_edge[h]], ay = s1 * out->omega[2 * m->he_edge[h] + 1];
+            double bx = s2 * out->omega[2 * m->he_edge[hp]], by = s2 * out->omega[2 * m->he_edge[hp] + 1];
+            total += angle_between(ax, ay, bx, by);
+            h = osdm_he_rotate_ccw(m, h);
+        } while (h >= 0 && h != h0);
+        out->vertex_order[v] = (int)lround(total / (2 * FORMS_PI)) - 1;
+    }
+    return OSDM_OK;
+}
+
+/* Clusters of adjacent zero vertices become singular points of summed order. */
+static osdm_status merge_zeros(const osdm_mesh *m, osdm_holomorphic *out, osdm_error *err)
+{
+    int *cluster = malloc(sizeof *cluster * (size_t)m->nv), *stack = malloc(sizeof *stack * (size_t)m->nv);
+    int cap = 16;
+    out->sing = malloc(sizeof *out->sing * (size_t)cap);
+    if (!cluster || !stack || !out->sing) {
+        free(cluster);
+        free(stack);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    for (int v = 0; v < m->nv; ++v) cluster[v] = -1;
+    out->nsing = 0;
+    for (int v0 = 0; v0 < m->nv; ++v0) {
+        if (out->vertex_order[v0] == 0 || cluster[v0] >= 0) continue;
+        osdm_singular_point sp = {v0, 0, m->vert_comp[v0]};
+        int top = 0;
+        stack[top++] = v0;
+        cluster[v0] = out->nsing;
+        while (top) {
+            int v = stack[--top];
+            sp.order += out->vertex_order[v];
+            if (out->vertex_order[v] > out->vertex_order[sp.vertex] ||
+                (out->vertex_order[v] == out->vertex_order[sp.vertex] && v < sp.vertex))
+                sp.vertex = v;
+            int h0 = m->vert_he[v], h = h0;
+            do {
+                int u = osdm_he_dest(m, h);
+                if (out->vertex_order[u] != 0 && cluster[u] < 0) {
+                    cluster[u] = out->nsing;
+                    stack[top++] = u;
+                }
+                h = osdm_he_rotate_ccw(m, h);
+            } while (h >= 0 && h != h0);
+        }
+        if (out->nsing == cap) {
+            cap *= 2;
+            osdm_singular_point *s = realloc(out->sing, sizeof *s * (size_t)cap);
+            if (!s) {
+                free(cluster);
+                free(stack);
+                return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            }
+            out->sing = s;
+        }
+        out->sing[out->nsing++] = sp;
+    }
+    free(cluster);
+    free(stack);
+    return OSDM_OK;
+}
+
+osdm_status osdm_holomorphic_compute(const osdm_mesh *m, const osdm_homology *hb,
+                                     const osdm_holomorphic_options *opt, osdm_holomorphic *out,
+                                     osdm_error *err)
+{
+    if (!m || !hb || !out) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "NULL argument");
+    memset(out, 0, sizeof *out);
+    int ncoef = 0;
+    for (int c = 0; c < m->ncomp; ++c)
+        if (osdm_holomorphic_eligible(m, c)) {
+            out->ncomp++;
+            ncoef += 2 * m->comp[c].genus;
+        }
+    if (out->ncomp == 0)
+        return osdm_fail(err, OSDM_ERR_TOPOLOGY, "holomorphic atlas needs a closed surface of genus >= 1");
+    if (opt && opt->coefficients && opt->num_coefficients != ncoef)
+        return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "%d holomorphic coefficients given, %d needed",
+                         opt->num_coefficients, ncoef);
+    out->ncoef = ncoef;
+    out->stats = calloc((size_t)out->ncomp, sizeof *out->stats);
+    out->coefficients = calloc((size_t)ncoef, sizeof *out->coefficients);
+    out->omega = calloc((size_t)2 * m->ne, sizeof *out->omega);
+    out->vertex_order = calloc((size_t)m->nv, sizeof *out->vertex_order);
+    out->basis = calloc((size_t)out->ncomp, sizeof *out->basis);
+    out->conjugate = calloc((size_t)out->ncomp, sizeof *out->conjugate);
+    osdm_status st = OSDM_OK;
+    if (!out->stats || !out->coefficients || !out->omega || !out->vertex_order || !out->basis || !out->conjugate) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (int c = 0, slot = 0, off = 0; c < m->ncomp; ++c) {
+        if (!osdm_holomorphic_eligible(m, c)) continue;
+        out->stats[slot].coef_offset = off;
+        const double *given = opt && opt->coefficients ? opt->coefficients + off : NULL;
+        if ((st = component_forms(m, hb, c, opt, given, out, slot, err))) goto done;
+        off += 2 * m->comp[c].genus;
+        ++slot;
+    }
+    st = merge_zeros(m, out, err);
+done:
+    if (st) osdm_holomorphic_free(out);
+    return st;
+}
+
+osdm_status osdm_holomorphic_uv(const osdm_mesh *m, const osdm_homology *hb, const osdm_holomorphic *h,
+                                double scale, double *uv, osdm_error *err)
+{
+    unsigned char *cut = calloc((size_t)m->ne, 1), *done = calloc((size_t)m->nf, 1);
+    int *queue = malloc(sizeof *queue * (size_t)m->nf);
+    if (!cut || !done || !queue) {
+        free(cut); free(done); free(queue);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    for (int q = 0; q < hb->loop_offset[hb->nloops]; ++q) cut[hb->loop_edge[q]] = 1;
+    memset(uv, 0, sizeof *uv * 6 * (size_t)m->nf);
+    for (int seed = 0; seed < m->nf; ++seed) {
+        if (done[seed] || !osdm_holomorphic_eligible(m, m->tri_comp[seed])) continue;
+        int head = 0, tail = 0;
+        double *u = uv + 6 * seed;
+        for (int c = 0; c < 2; ++c) {
+            int hh = 3 * seed + c;
+            double s = he_sign(m, hh);
+            u[2 * (c + 1)] = u[2 * c] + s * h->omega[2 * m->he_edge[hh]];
+            u[2 * (c + 1) + 1] = u[2 * c + 1] + s * h->omega[2 * m->he_edge[hh] + 1];
+        }
+        done[seed] = 1;
+        queue[tail++] = seed;
+        while (head < tail) {
+            int t = queue[head++];
+            for (int c = 0; c < 3; ++c) {
+                int hh = 3 * t + c, g = m->twin[hh];
+                if (g < 0 || cut[m->he_edge[hh]]) continue;
+                int t2 = osdm_he_face(g);
+                if (done[t2]) continue;
+                /* g runs dest(hh) -> origin(hh); copy the shared corners, integrate to the third. */
+                int cg = g % 3, cn = (cg + 1) % 3, c3 = (cg + 2) % 3;
+                double *a = uv + 6 * t, *b = uv + 6 * t2;
+                int c_next = (c + 1) % 3;
+                b[2 * cg] = a[2 * c_next];
+                b[2 * cg + 1] = a[2 * c_next + 1];
+                b[2 * cn] = a[2 * c];
+                b[2 * cn + 1] = a[2 * c + 1];
+                int hn = 3 * t2 + cn;
+                double s = he_sign(m, hn);
+                b[2 * c3] = b[2 * cn] + s * h->omega[2 * m->he_edge[hn]];
+                b[2 * c3 + 1] = b[2 * cn + 1] + s * h->omega[2 * m->he_edge[hn] + 1];
+                done[t2] = 1;
+                queue[tail++] = t2;
+            }
+        }
+    }
+    for (int i = 0; i < 6 * m->nf; ++i) uv[i] *= scale;
+    free(cut);
+    free(done);
+    free(queue);
+    return OSDM_OK;
+}
