@@ -185,6 +185,8 @@ static double select_uniform(const select_ctx *x, double *best)
     return best_u;
 }
 
+static int face_flipped(const osdm_mesh *m, const double *omega, int t);
+
 /* ---- one component ---- */
 static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, int comp,
                                    const osdm_holomorphic_options *opt, const double *given,
@@ -334,7 +336,7 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
             z[c][0] = s * out->omega[2 * m->he_edge[h]];
             z[c][1] = s * out->omega[2 * m->he_edge[h] + 1];
         }
-        if (z[0][0] * z[1][1] - z[0][1] * z[1][0] <= 0) cs->flipped_faces++;
+        if (face_flipped(m, out->omega, t)) cs->flipped_faces++;
         face_frame(m, t, q);
         for (int c = 0; c < 3; ++c) {
             /* Angle at corner c: from edge c (outgoing) to the reverse of edge c-1 (incoming). */
@@ -369,56 +371,123 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
     return OSDM_OK;
 }
 
-/* Clusters of adjacent zero vertices become singular points of summed order. */
+static int uf_root(int *p, int x)
+{
+    while (p[x] != x) {
+        p[x] = p[p[x]];
+        x = p[x];
+    }
+    return x;
+}
+
+static int face_flipped(const osdm_mesh *m, const double *omega, int t)
+{
+    double z[2][2];
+    for (int c = 0; c < 2; ++c) {
+        int h = 3 * t + c;
+        double s = he_sign(m, h);
+        z[c][0] = s * omega[2 * m->he_edge[h]];
+        z[c][1] = s * omega[2 * m->he_edge[h] + 1];
+    }
+    return z[0][0] * z[1][1] - z[0][1] * z[1][0] <= 0;
+}
+
+/* Singular points. A vertex's index is the winding of its outgoing edge images
+ * minus one. A flipped face image is a zero inside that face: its signed angles sum
+ * to -pi instead of pi, which lowers the vertex index sum by exactly one, so each
+ * flipped face counts +1 (then the orders sum to 2g - 2 per component). Vertices of
+ * nonzero index and flipped faces (with their corners) that touch are merged into
+ * one singular point of the summed order, represented by its vertex where the form
+ * is smallest (mean |w(e)| / |e| over the vertex's edges). */
 static osdm_status merge_zeros(const osdm_mesh *m, osdm_holomorphic *out, osdm_error *err)
 {
-    int *cluster = malloc(sizeof *cluster * (size_t)m->nv), *stack = malloc(sizeof *stack * (size_t)m->nv);
+    const int nv = m->nv, nn = m->nv + m->nf;
+    int *p = malloc(sizeof *p * (size_t)nn), *order = calloc((size_t)nn, sizeof *order);
+    int *slot = malloc(sizeof *slot * (size_t)nn);
+    double *scale = calloc((size_t)nv, sizeof *scale);
+    unsigned char *active = calloc((size_t)nn, 1);
+    osdm_status st = OSDM_OK;
+    if (!p || !order || !slot || !scale || !active) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (int x = 0; x < nn; ++x) p[x] = x;
+    for (int v = 0; v < nv; ++v) {
+        if (out->vertex_order[v] != 0) active[v] = 1;
+        order[v] = out->vertex_order[v];
+    }
+    for (int t = 0; t < m->nf; ++t) {
+        if (!osdm_holomorphic_eligible(m, m->tri_comp[t]) || !face_flipped(m, out->omega, t)) continue;
+        active[nv + t] = 1;
+        order[nv + t] = 1;
+        for (int c = 0; c < 3; ++c) {
+            int v = m->tri[3 * t + c];
+            active[v] = 1;
+            p[uf_root(p, v)] = uf_root(p, nv + t);
+        }
+    }
+    for (int e = 0; e < m->ne; ++e) {
+        int h = m->edge_he[e], a = osdm_he_origin(m, h), b = osdm_he_dest(m, h);
+        const double *pa = m->pos + 3 * a, *pb = m->pos + 3 * b;
+        double len = sqrt((pa[0] - pb[0]) * (pa[0] - pb[0]) + (pa[1] - pb[1]) * (pa[1] - pb[1]) + (pa[2] - pb[2]) * (pa[2] - pb[2]));
+        double r = hypot(out->omega[2 * e], out->omega[2 * e + 1]) / len;
+        scale[a] += r;
+        scale[b] += r;
+        if (active[a] && active[b]) p[uf_root(p, a)] = uf_root(p, b);
+    }
     int cap = 16;
     out->sing = malloc(sizeof *out->sing * (size_t)cap);
-    if (!cluster || !stack || !out->sing) {
-        free(cluster);
-        free(stack);
-        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    if (!out->sing) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
     }
-    for (int v = 0; v < m->nv; ++v) cluster[v] = -1;
     out->nsing = 0;
-    for (int v0 = 0; v0 < m->nv; ++v0) {
-        if (out->vertex_order[v0] == 0 || cluster[v0] >= 0) continue;
-        osdm_singular_point sp = {v0, 0, m->vert_comp[v0]};
-        int top = 0;
-        stack[top++] = v0;
-        cluster[v0] = out->nsing;
-        while (top) {
-            int v = stack[--top];
-            sp.order += out->vertex_order[v];
-            if (out->vertex_order[v] > out->vertex_order[sp.vertex] ||
-                (out->vertex_order[v] == out->vertex_order[sp.vertex] && v < sp.vertex))
-                sp.vertex = v;
-            int h0 = m->vert_he[v], h = h0;
-            do {
-                int u = osdm_he_dest(m, h);
-                if (out->vertex_order[u] != 0 && cluster[u] < 0) {
-                    cluster[u] = out->nsing;
-                    stack[top++] = u;
+    for (int x = 0; x < nn; ++x) slot[x] = -1;
+    for (int x = 0; x < nn; ++x) {
+        if (!active[x]) continue;
+        int r = uf_root(p, x);
+        if (slot[r] < 0) {
+            if (out->nsing == cap) {
+                cap *= 2;
+                osdm_singular_point *ns = realloc(out->sing, sizeof *ns * (size_t)cap);
+                if (!ns) {
+                    st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                    goto done;
                 }
-                h = osdm_he_rotate_ccw(m, h);
-            } while (h >= 0 && h != h0);
-        }
-        if (out->nsing == cap) {
-            cap *= 2;
-            osdm_singular_point *s = realloc(out->sing, sizeof *s * (size_t)cap);
-            if (!s) {
-                free(cluster);
-                free(stack);
-                return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                out->sing = ns;
             }
-            out->sing = s;
+            slot[r] = out->nsing;
+            osdm_singular_point sp = {-1, 0, x < nv ? m->vert_comp[x] : m->tri_comp[x - nv]};
+            out->sing[out->nsing++] = sp;
         }
-        out->sing[out->nsing++] = sp;
+        osdm_singular_point *sp = &out->sing[slot[r]];
+        sp->order += order[x];
+        if (x < nv) {
+            /* Vertices are visited in increasing order: ties keep the smaller id. */
+            double sx = scale[x], sb = sp->vertex >= 0 ? scale[sp->vertex] : INFINITY;
+            int deg = 0, h0 = m->vert_he[x], h = h0;
+            do { ++deg; h = osdm_he_rotate_ccw(m, h); } while (h >= 0 && h != h0);
+            sx /= deg;
+            if (sp->vertex >= 0) {
+                int db = 0, g0 = m->vert_he[sp->vertex], g = g0;
+                do { ++db; g = osdm_he_rotate_ccw(m, g); } while (g >= 0 && g != g0);
+                sb /= db;
+            }
+            if (sx < sb) sp->vertex = x;
+        }
     }
-    free(cluster);
-    free(stack);
-    return OSDM_OK;
+    /* Clusters whose orders cancel are regular points. */
+    int k = 0;
+    for (int i = 0; i < out->nsing; ++i)
+        if (out->sing[i].order != 0) out->sing[k++] = out->sing[i];
+    out->nsing = k;
+done:
+    free(p);
+    free(order);
+    free(slot);
+    free(scale);
+    free(active);
+    return st;
 }
 
 osdm_status osdm_holomorphic_compute(const osdm_mesh *m, const osdm_homology *hb,

@@ -61,12 +61,14 @@ typedef struct osdm_conformal_stats {
     double angle_distortion_mean;/* radians, |image angle - original angle| over all corners */
     double angle_distortion_max;
     double uniformity;           /* sqrt(U(c)) of the chosen form */
-    int flipped_faces;
+    int flipped_faces;           /* all of them belong to singular points (zeros inside faces) */
     int coef_offset;             /* into osdm_holomorphic.coefficients, 2g entries */
 } osdm_conformal_stats;
 
+/* A zero of the chosen form: a cluster of vertices of nonzero winding index and
+ * of flipped faces (a zero inside a face flips its linear image), see forms.c. */
 typedef struct osdm_singular_point {
-    int vertex;                  /* representative (the highest-order vertex of its cluster) */
+    int vertex;                  /* representative: the cluster's vertex where |w| is smallest */
     int order;                   /* summed zero order of the merged cluster */
     int component;
 } osdm_singular_point;

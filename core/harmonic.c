@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "error.h"
+#include "laplacian.h"
 #include "solver.h"
 
 /* A triangulation of one component's vertices with per-half-edge data: the mesh's
@@ -19,24 +20,6 @@ typedef struct tri_view {
     double *cot;      /* 3 nt: cotangent of the angle opposite half-edge h */
     double *form;     /* n * 3 nt: value of form i along half-edge h */
 } tri_view;
-
-static double cot_from_lengths(double a, double b, double c)
-{
-    /* Angle opposite a: cot = (b^2 + c^2 - a^2) / (4 area), Heron's area (Kahan's ordering). */
-    double x[3] = {a, b, c}, s;
-    for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2 - i; ++j)
-            if (x[j] < x[j + 1]) { s = x[j]; x[j] = x[j + 1]; x[j + 1] = s; }
-    double p = (x[0] + (x[1] + x[2])) * (x[2] - (x[0] - x[1])) * (x[2] + (x[0] - x[1])) * (x[0] + (x[1] - x[2]));
-    double area = 0.25 * sqrt(fmax(p, 0));
-    return (b * b + c * c - a * a) / (4 * area);
-}
-
-static double dist3(const double *p, const double *q)
-{
-    double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-    return sqrt(dx * dx + dy * dy + dz * dz);
-}
 
 void osdm_harmonic_result_free(osdm_harmonic_result *r) { (void)r; }
 
@@ -167,15 +150,13 @@ osdm_status osdm_harmonic_project(const osdm_mesh *m, int comp, osdm_laplacian_k
             int h = 3 * t + c, g = m->twin[h];
             tri[3 * lt + c] = m->tri[h];
             twin[3 * lt + c] = g >= 0 ? 3 * tmap[osdm_he_face(g)] + g % 3 : -1;
-            const double *p0 = m->pos + 3 * m->tri[h], *p1 = m->pos + 3 * m->tri[osdm_he_next(h)],
-                         *p2 = m->pos + 3 * m->tri[osdm_he_prev(h)];
-            cot[3 * lt + c] = cot_from_lengths(dist3(p0, p1), dist3(p1, p2), dist3(p2, p0));
             for (int q = 0; q < n; ++q) {
                 int e = m->he_edge[h];
                 form[(size_t)q * 3 * nt + 3 * lt + c] = (m->edge_he[e] == h ? 1 : -1) * forms[(size_t)q * m->ne + e];
             }
         }
     }
+    if ((st = osdm_cotangents_from_positions(m->nv, m->pos, nt, tri, cot, NULL, err))) goto done;
     for (int h = 0; h < 3 * nt; ++h) {
         int g = twin[h];
         if (g >= 0 && g < h) continue;

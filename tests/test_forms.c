@@ -35,7 +35,10 @@ static figures check_structure(osdm_mesh *m, const char *name)
             if (m->vert_comp[v] == c->component) sum += h.vertex_order[v];
         int ssum = 0;
         for (int k = 0; k < h.nsing; ++k)
-            if (h.sing[k].component == c->component) ssum += h.sing[k].order;
+            if (h.sing[k].component == c->component) {
+                ssum += h.sing[k].order;
+                assert_true(h.sing[k].order >= 1);
+            }
         print_message("%-16s comp %d genus %d: closed %.1e coclosed %.1e |J^2+I| %.3g det %.3g angle mean %.4f "
                       "max %.3f uniformity %.3f flipped %d zeros %d neg.weights %d\n",
                       name, c->component, c->genus, c->closed_residual, c->coclosed_residual, c->star_deviation,
@@ -44,8 +47,10 @@ static figures check_structure(osdm_mesh *m, const char *name)
         assert_true(c->closed_residual < 1e-12);
         assert_true(c->coclosed_residual < 1e-9);
         assert_true(fabs(c->period_det - 1) < 1e-9);
-        assert_int_equal(c->flipped_faces, 0);
-        assert_int_equal(sum, 2 * c->genus - 2);
+        /* J^2 = -I up to discretisation (measured <= 0.015 here; a broken star is O(1)). */
+        assert_true(c->star_deviation < 0.05);
+        /* A flipped image is a zero inside a face: it carries index +1 (forms.c). */
+        assert_int_equal(sum + c->flipped_faces, 2 * c->genus - 2);
         assert_int_equal(ssum, 2 * c->genus - 2);
         fg.zeros_sum += sum;
         fg.flipped += c->flipped_faces;
@@ -61,15 +66,112 @@ static figures check_structure(osdm_mesh *m, const char *name)
     return fg;
 }
 
+/* A torus of revolution has no zeros, and its integrated form is conformal up to
+ * discretisation. Bound, derived: the exact map to the flat torus has conformal
+ * factor 1 / (R + r cos theta), whose log varies along the surface at most at rate
+ * |sin theta| / (R + r cos theta) <= 1 / sqrt(R^2 - r^2) per unit length; an affine
+ * map on a triangle of diameter h that interpolates it distorts angles by at most
+ * about h times that rate. So mean |angle - original| <= h_max / sqrt(R^2 - r^2),
+ * and the error must shrink like h: halving h at least scales it by 0.7. */
+static double torus_distortion(int nu, int nv, double R, double r)
+{
+    test_mesh t = tm_torus(nu, nv, R, r);
+    osdm_error err;
+    osdm_mesh *m = tm_build(&t, &err);
+    figures f = check_structure(m, "torus");
+    assert_int_equal(f.nsing, 0);
+    double h = 2 * 3.141592653589793 * (R + r) / nu, k = 2 * 3.141592653589793 * r / nv;
+    double hmax = sqrt(h * h + k * k);
+    print_message("torus %dx%d: mean angle distortion %.4f, bound %.4f, |J^2+I| %.3g\n", nu, nv, f.angle_mean,
+                  hmax / sqrt(R * R - r * r), f.star);
+    assert_true(f.angle_mean < hmax / sqrt(R * R - r * r));
+    osdm_mesh_destroy(m);
+    tm_free(&t);
+    return f.angle_mean;
+}
+
 static void test_torus_of_revolution(void **s)
 {
     (void)s;
-    test_mesh t = tm_torus(48, 24, 2, 0.7);
+    double coarse = torus_distortion(48, 24, 2, 0.7), fine = torus_distortion(96, 48, 2, 0.7);
+    assert_true(fine < 0.7 * coarse);
+}
+
+static void test_two_components(void **s)
+{
+    (void)s;
+    test_mesh a = tm_torus(48, 24, 2, 0.7), b = tm_torus_chain(2, 32, 16), c = tm_octahedron();
+    test_mesh ab = tm_union(&a, &b, 10), abc = tm_union(&ab, &c, -10);
+    osdm_error err;
+    osdm_mesh *m = tm_build(&abc, &err);
+    assert_int_equal(osdm_mesh_num_components(m), 3);
+    osdm_homology hb;
+    osdm_holomorphic h;
+    assert_int_equal(osdm_homology_compute(m, &hb, &err), OSDM_OK);
+    assert_int_equal(osdm_holomorphic_compute(m, &hb, NULL, &h, &err), OSDM_OK);
+    assert_int_equal(h.ncomp, 2); /* the octahedron (genus 0) takes no part */
+    assert_int_equal(h.stats[0].genus, 1);
+    assert_int_equal(h.stats[1].genus, 2);
+    /* Each component on its own gives the same figures as in the union. */
+    osdm_mesh *mb = tm_build(&b, &err);
+    osdm_homology hbb;
+    osdm_holomorphic hh;
+    assert_int_equal(osdm_homology_compute(mb, &hbb, &err), OSDM_OK);
+    assert_int_equal(osdm_holomorphic_compute(mb, &hbb, NULL, &hh, &err), OSDM_OK);
+    assert_int_equal(hh.stats[0].flipped_faces, h.stats[1].flipped_faces);
+    assert_true(fabs(hh.stats[0].star_deviation - h.stats[1].star_deviation) < 1e-9);
+    assert_true(fabs(hh.stats[0].uniformity - h.stats[1].uniformity) < 1e-6);
+    check_structure(m, "torus+2torus+oct");
+    osdm_holomorphic_free(&hh);
+    osdm_homology_free(&hbb);
+    osdm_mesh_destroy(mb);
+    osdm_holomorphic_free(&h);
+    osdm_homology_free(&hb);
+    osdm_mesh_destroy(m);
+    tm_free(&a); tm_free(&b); tm_free(&c); tm_free(&ab); tm_free(&abc);
+}
+
+static void test_genus0_refused(void **s)
+{
+    (void)s;
+    test_mesh t = tm_octahedron(), d = tm_disk(4, 12);
+    osdm_error err;
+    for (int i = 0; i < 2; ++i) {
+        osdm_mesh *m = tm_build(i ? &d : &t, &err);
+        osdm_homology hb;
+        osdm_holomorphic h;
+        assert_int_equal(osdm_homology_compute(m, &hb, &err), OSDM_OK);
+        assert_int_equal(osdm_holomorphic_compute(m, &hb, NULL, &h, &err), OSDM_ERR_TOPOLOGY);
+        assert_non_null(strstr(err.message, "closed surface of genus >= 1"));
+        osdm_homology_free(&hb);
+        osdm_mesh_destroy(m);
+    }
+    tm_free(&t);
+    tm_free(&d);
+}
+
+/* Explicit coefficients select w = sum c_i (h_i + i *h_i) exactly. */
+static void test_explicit_coefficients(void **s)
+{
+    (void)s;
+    test_mesh t = tm_torus(24, 12, 2, 0.7);
     osdm_error err;
     osdm_mesh *m = tm_build(&t, &err);
-    figures f = check_structure(m, "torus 48x24");
-    assert_int_equal(f.nsing, 0);
-    print_message("star %.3g\n", f.star);
+    osdm_homology hb;
+    osdm_holomorphic h;
+    double c[2] = {0.6, -0.8};
+    osdm_holomorphic_options opt = {OSDM_LAPLACIAN_AUTO, c, 2};
+    assert_int_equal(osdm_homology_compute(m, &hb, &err), OSDM_OK);
+    assert_int_equal(osdm_holomorphic_compute(m, &hb, &opt, &h, &err), OSDM_OK);
+    for (int e = 0; e < m->ne; ++e) {
+        double re = c[0] * h.basis[0][e] + c[1] * h.basis[0][m->ne + e];
+        double im = c[0] * h.conjugate[0][e] + c[1] * h.conjugate[0][m->ne + e];
+        assert_true(fabs(h.omega[2 * e] - re) < 1e-15 && fabs(h.omega[2 * e + 1] - im) < 1e-15);
+    }
+    osdm_holomorphic_free(&h);
+    opt.num_coefficients = 3;
+    assert_int_equal(osdm_holomorphic_compute(m, &hb, &opt, &h, &err), OSDM_ERR_INVALID_ARGUMENT);
+    osdm_homology_free(&hb);
     osdm_mesh_destroy(m);
     tm_free(&t);
 }
@@ -114,6 +216,9 @@ int main(void)
         cmocka_unit_test(test_torus_of_revolution),
         cmocka_unit_test(test_torus_chain),
         cmocka_unit_test(test_shared_meshes),
+        cmocka_unit_test(test_two_components),
+        cmocka_unit_test(test_genus0_refused),
+        cmocka_unit_test(test_explicit_coefficients),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -12,7 +12,8 @@ static const char usage_text[] =
     "usage: osdm <command> [options]\n"
     "\n"
     "commands:\n"
-    "  info MESH [--json]        topology (and, as they exist, atlas, spline) of a mesh\n"
+    "  info MESH [--json]        topology, holomorphic 1-form, singular points of a mesh\n"
+    "  uv MESH -o OUT.obj        texture coordinates from the holomorphic 1-form [--checker N]\n"
     "  help                      this text\n"
     "\n"
     "MESH is an .obj, .off, .ply or .stl file. Exit status: 0 success, 1 usage error,\n"
@@ -56,9 +57,12 @@ osdm_status cli_load_mesh(const char *path, osdm_mesh **out, double *read_s, dou
     osdm_mesh_arrays_free(&a);
     if (st) {
         /* Name the file in the one-line message. */
-        char msg[OSDM_ERROR_MESSAGE_SIZE];
+        char msg[2 * OSDM_ERROR_MESSAGE_SIZE];
         snprintf(msg, sizeof msg, "%s: %s", path, err->message);
-        memcpy(err->message, msg, sizeof msg);
+        size_t n = strlen(msg);
+        if (n >= sizeof err->message) n = sizeof err->message - 1;
+        memcpy(err->message, msg, n);
+        err->message[n] = '\0';
     }
     if (read_s) *read_s = t1 - t0;
     if (build_s) *build_s = cli_now() - t1;
@@ -77,5 +81,6 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(cmd, "info")) return cmd_info(argc - 2, argv + 2);
+    if (!strcmp(cmd, "uv")) return cmd_uv(argc - 2, argv + 2);
     return cli_usage_error("unknown command '%s'", cmd);
 }

@@ -29,5 +29,6 @@ osdm_status cli_load_mesh(const char *path, osdm_mesh **out, double *read_s, dou
 double cli_now(void);
 
 int cmd_info(int argc, char **argv);
+int cmd_uv(int argc, char **argv);
 
 #endif

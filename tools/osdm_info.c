@@ -4,16 +4,60 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "forms.h"
 #include "osdm_cli.h"
+#include "topology.h"
 
-static const char info_help[] = "usage: osdm info MESH [--json]\n";
+static const char info_help[] =
+    "usage: osdm info MESH [--json] [--atlas auto|holomorphic]\n"
+    "  topology, and for closed components of genus >= 1 the holomorphic 1-form's\n"
+    "  structure: singular points (its zeros), flipped faces, conformal figures\n";
+
+static void add_conformal(cJSON *o, const osdm_mesh *m, const osdm_holomorphic *h)
+{
+    cJSON *sp = cJSON_AddArrayToObject(o, "singular_points");
+    int sum = 0, flipped = 0;
+    for (int i = 0; i < h->nsing; ++i) {
+        cJSON *p = cJSON_CreateObject();
+        const double *x = osdm_mesh_positions(m) + 3 * h->sing[i].vertex;
+        cJSON_AddNumberToObject(p, "vertex", h->sing[i].vertex);
+        cJSON_AddNumberToObject(p, "order", h->sing[i].order);
+        cJSON_AddNumberToObject(p, "component", h->sing[i].component);
+        cJSON_AddItemToObject(p, "position", cJSON_CreateDoubleArray(x, 3));
+        cJSON_AddItemToArray(sp, p);
+        sum += h->sing[i].order;
+    }
+    cJSON_AddNumberToObject(o, "singular_order_sum", sum);
+    cJSON *conf = cJSON_AddArrayToObject(o, "conformal");
+    for (int c = 0; c < h->ncomp; ++c) {
+        const osdm_conformal_stats *s = &h->stats[c];
+        cJSON *co = cJSON_CreateObject();
+        cJSON_AddNumberToObject(co, "component", s->component);
+        cJSON_AddNumberToObject(co, "genus", s->genus);
+        cJSON_AddStringToObject(co, "laplacian", s->laplacian == OSDM_LAPLACIAN_INTRINSIC_DELAUNAY ? "intrinsic_delaunay" : "cotangent");
+        cJSON_AddNumberToObject(co, "negative_cotangent_weights", s->negative_weights);
+        cJSON_AddNumberToObject(co, "delaunay_flips", s->delaunay_flips);
+        cJSON_AddNumberToObject(co, "closedness_residual", s->closed_residual);
+        cJSON_AddNumberToObject(co, "coclosedness_residual", s->coclosed_residual);
+        cJSON_AddNumberToObject(co, "hodge_star_deviation", s->star_deviation);
+        cJSON_AddNumberToObject(co, "angle_distortion_mean", s->angle_distortion_mean);
+        cJSON_AddNumberToObject(co, "angle_distortion_max", s->angle_distortion_max);
+        cJSON_AddNumberToObject(co, "uniformity", s->uniformity);
+        cJSON_AddNumberToObject(co, "flipped_faces", s->flipped_faces);
+        cJSON_AddItemToObject(co, "coefficients", cJSON_CreateDoubleArray(h->coefficients + s->coef_offset, 2 * s->genus));
+        cJSON_AddItemToArray(conf, co);
+        flipped += s->flipped_faces;
+    }
+    cJSON_AddNumberToObject(o, "flipped_faces", flipped);
+}
 
 int cmd_info(int argc, char **argv)
 {
-    const char *path = NULL;
+    const char *path = NULL, *atlas = "auto";
     int json = 0;
     for (int i = 0; i < argc; ++i) {
         if (!strcmp(argv[i], "--json")) json = 1;
+        else if (!strcmp(argv[i], "--atlas") && i + 1 < argc) atlas = argv[++i];
         else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             fputs(info_help, stdout);
             return 0;
@@ -22,11 +66,32 @@ int cmd_info(int argc, char **argv)
         else return cli_usage_error("info: more than one mesh given");
     }
     if (!path) return cli_usage_error("info: no mesh given");
+    if (strcmp(atlas, "auto") && strcmp(atlas, "holomorphic"))
+        return cli_usage_error("info: unknown atlas '%s' (auto or holomorphic; cone comes later)", atlas);
 
     osdm_error err = {OSDM_OK, ""};
     osdm_mesh *m = NULL;
     double t_read = 0, t_build = 0;
     if (cli_load_mesh(path, &m, &t_read, &t_build, &err)) return cli_fail(&err);
+
+    osdm_homology hb;
+    osdm_holomorphic h;
+    int have_forms = 0;
+    double t0 = cli_now();
+    if (osdm_homology_compute(m, &hb, &err)) {
+        osdm_mesh_destroy(m);
+        return cli_fail(&err);
+    }
+    double t_homology = cli_now() - t0;
+    t0 = cli_now();
+    osdm_status st = osdm_holomorphic_compute(m, &hb, NULL, &h, &err);
+    double t_forms = cli_now() - t0;
+    if (st == OSDM_OK) have_forms = 1;
+    else if (st != OSDM_ERR_TOPOLOGY || !strcmp(atlas, "holomorphic")) {
+        osdm_homology_free(&hb);
+        osdm_mesh_destroy(m);
+        return cli_fail(&err);
+    }
 
     osdm_component_info tot = osdm_mesh_totals(m);
     cJSON *o = cJSON_CreateObject();
@@ -53,9 +118,14 @@ int cmd_info(int argc, char **argv)
         cJSON_AddNumberToObject(co, "euler_characteristic", ci.euler_characteristic);
         cJSON_AddItemToArray(comps, co);
     }
+    cJSON_AddNumberToObject(o, "homology_generators", hb.nloops);
+    cJSON_AddStringToObject(o, "atlas", have_forms ? "holomorphic" : "none");
+    if (have_forms) add_conformal(o, m, &h);
     cJSON *tm = cJSON_AddObjectToObject(o, "timings");
     cJSON_AddNumberToObject(tm, "read", t_read);
     cJSON_AddNumberToObject(tm, "validate", t_build);
+    cJSON_AddNumberToObject(tm, "homology", t_homology);
+    if (have_forms) cJSON_AddNumberToObject(tm, "conformal", t_forms);
 
     if (json) {
         char *s = cJSON_Print(o);
@@ -68,8 +138,18 @@ int cmd_info(int argc, char **argv)
                tot.genus, tot.euler_characteristic);
         if (osdm_mesh_num_reoriented_faces(m))
             printf("re-oriented faces: %d\n", osdm_mesh_num_reoriented_faces(m));
+        if (have_forms) {
+            cJSON *sp = cJSON_GetObjectItem(o, "singular_points");
+            printf("atlas: holomorphic  singular points: %d (order sum %d)  flipped faces: %d\n",
+                   cJSON_GetArraySize(sp), cJSON_GetObjectItem(o, "singular_order_sum")->valueint,
+                   cJSON_GetObjectItem(o, "flipped_faces")->valueint);
+        } else {
+            printf("atlas: none (holomorphic atlas needs a closed surface of genus >= 1)\n");
+        }
     }
     cJSON_Delete(o);
+    if (have_forms) osdm_holomorphic_free(&h);
+    osdm_homology_free(&hb);
     osdm_mesh_destroy(m);
     return 0;
 }
