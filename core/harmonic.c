@@ -163,9 +163,33 @@ osdm_status osdm_harmonic_project(const osdm_mesh *m, int comp, osdm_laplacian_k
         if (cot[h] + (g >= 0 ? cot[g] : 0) < 0) out->negative_weights++;
     }
     out->laplacian = OSDM_LAPLACIAN_COTAN;
-    (void)kind; /* intrinsic Delaunay: see forms.h (not yet available: cotangent weights are used) */
-    tri_view view = {nt, tri, twin, cot, form};
-    if ((st = project_on_view(m, comp, &view, n, f, out, err))) goto done;
+    if (kind == OSDM_LAPLACIAN_INTRINSIC_DELAUNAY || (kind == OSDM_LAPLACIAN_AUTO && out->negative_weights > 0)) {
+        /* Same metric, Delaunay connectivity; the forms ride along through the flips. */
+        double *len = malloc(sizeof *len * 3 * (size_t)nt);
+        if (!len) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            goto done;
+        }
+        st = osdm_edge_lengths_from_positions(m->nv, m->pos, nt, tri, len, err);
+        osdm_delaunay_options dopt;
+        osdm_delaunay_options_default(&dopt);
+        dopt.nforms = n;
+        dopt.forms = form;
+        osdm_intrinsic_delaunay D;
+        memset(&D, 0, sizeof D);
+        if (!st) st = osdm_intrinsic_delaunay_build(m->nv, nt, tri, twin, len, &dopt, &D, err);
+        free(len);
+        if (st) goto done;
+        out->laplacian = OSDM_LAPLACIAN_INTRINSIC_DELAUNAY;
+        out->flips = (int)D.nflips;
+        tri_view view = {nt, D.tri, D.twin, D.cot, form};
+        st = project_on_view(m, comp, &view, n, f, out, err);
+        osdm_intrinsic_delaunay_free(&D);
+        if (st) goto done;
+    } else {
+        tri_view view = {nt, tri, twin, cot, form};
+        if ((st = project_on_view(m, comp, &view, n, f, out, err))) goto done;
+    }
     /* Transfer h = w + df back to the mesh's edges. */
     for (int q = 0; q < n; ++q)
         for (int e = 0; e < m->ne; ++e) {

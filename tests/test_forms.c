@@ -210,6 +210,44 @@ static void test_shared_meshes(void **s)
     }
 }
 
+/* The remedy for obtuse triangles: the intrinsic Delaunay Laplacian (forms carried
+ * through the flips) against the mesh's own cotangent weights on the same mesh. */
+static void test_laplacian_choice(void **s)
+{
+    (void)s;
+    char path[1024];
+    osdm_mesh_arrays a;
+    osdm_error err = {0, ""};
+    assert_int_equal(osdm_read_off(tm_shared_path("torus.off", path, sizeof path), NULL, &a, &err), OSDM_OK);
+    osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
+    osdm_mesh *m = NULL;
+    assert_int_equal(osdm_mesh_create(&d, &m, &err), OSDM_OK);
+    osdm_homology hb;
+    assert_int_equal(osdm_homology_compute(m, &hb, &err), OSDM_OK);
+    osdm_holomorphic hc, hd, ha;
+    osdm_holomorphic_options oc = {OSDM_LAPLACIAN_COTAN, NULL, 0}, od = {OSDM_LAPLACIAN_INTRINSIC_DELAUNAY, NULL, 0};
+    assert_int_equal(osdm_holomorphic_compute(m, &hb, &oc, &hc, &err), OSDM_OK);
+    assert_int_equal(osdm_holomorphic_compute(m, &hb, &od, &hd, &err), OSDM_OK);
+    assert_int_equal(osdm_holomorphic_compute(m, &hb, NULL, &ha, &err), OSDM_OK);
+    const osdm_conformal_stats *c = &hc.stats[0], *dl = &hd.stats[0];
+    print_message("cotangent: %d negative weights, |J^2+I| %.3g, angle %.4f; intrinsic Delaunay: %d flips, "
+                  "|J^2+I| %.3g, angle %.4f\n", c->negative_weights, c->star_deviation, c->angle_distortion_mean,
+                  dl->delaunay_flips, dl->star_deviation, dl->angle_distortion_mean);
+    assert_int_equal(c->laplacian, OSDM_LAPLACIAN_COTAN);
+    assert_int_equal(dl->laplacian, OSDM_LAPLACIAN_INTRINSIC_DELAUNAY);
+    assert_int_equal(ha.stats[0].laplacian, OSDM_LAPLACIAN_INTRINSIC_DELAUNAY); /* auto: negative weights here */
+    assert_true(c->negative_weights > 0 && dl->delaunay_flips > 0);
+    /* Both are discretisations of the same structure: close figures, harmonic on their own triangulation. */
+    assert_true(dl->coclosed_residual < 1e-9 && dl->star_deviation < 0.05);
+    assert_true(fabs(dl->angle_distortion_mean - c->angle_distortion_mean) < 0.25 * c->angle_distortion_mean);
+    osdm_holomorphic_free(&hc);
+    osdm_holomorphic_free(&hd);
+    osdm_holomorphic_free(&ha);
+    osdm_homology_free(&hb);
+    osdm_mesh_destroy(m);
+    osdm_mesh_arrays_free(&a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -219,6 +257,7 @@ int main(void)
         cmocka_unit_test(test_two_components),
         cmocka_unit_test(test_genus0_refused),
         cmocka_unit_test(test_explicit_coefficients),
+        cmocka_unit_test(test_laplacian_choice),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,5 +1,18 @@
 // test_om_topology_crosscheck.cpp: the topology osdm computes for every shared mesh,
 // cross-checked against OpenMesh's own reader and half-edge traversal.
+// OpenMesh's property containers trip gcc 12's -Wmaybe-uninitialized in their own templates.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "osdm/osdm_io.h"
+#include "osdm/osdm_mesh.h"
+
+// cmocka last: its fail() macro clashes with std::basic_ios::fail.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -7,17 +20,6 @@
 extern "C" {
 #include <cmocka.h>
 }
-
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-
-#include <cstring>
-#include <set>
-#include <string>
-#include <vector>
-
-#include "osdm/osdm_io.h"
-#include "osdm/osdm_mesh.h"
 
 typedef OpenMesh::TriMesh_ArrayKernelT<> TriMesh;
 
