@@ -4,11 +4,14 @@
  * construction; and their validity check.
  *
  * t_{v,0} = v, t_{v,j} = v + rho_v (cos theta_vj, sin theta_vj), j = 1..n, with
- * rho_v = f_v * (distance from v to the nearest opposite edge of its star, in the
+ * rho_v = f_v * (smallest height of v over the opposite edges of its star, in the
  * atlas metric), f_v the fraction (default 0.2, per-vertex override possible), and
- * theta_vj = 2 pi frac(0.7548776662466927 (v + 1)) + j pi (3 - sqrt 5): a
- * per-vertex rotation plus golden-angle steps (deterministic, no three knots of a
- * face collinear in practice; the check below measures it). */
+ * theta_vj = phi_v + 2 pi (j - 1) / s, s = n for odd n and n + 1 for even n (so no
+ * two knots are opposite with v between them). The
+ * rotations phi_v are chosen deterministically (two greedy sweeps in vertex order,
+ * 16 candidates each) to maximise the thinnest triangle of three knots over the
+ * faces of v's star: nearly collinear knots make thin polynomial pieces and large
+ * derivatives (golden-angle clouds had knot-triangle heights of 6e-5 rho). */
 #ifndef OSDM_INTERNAL_KNOTS_H
 #define OSDM_INTERNAL_KNOTS_H
 

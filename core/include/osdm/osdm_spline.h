@@ -1,0 +1,126 @@
+/* osdm_spline.h: the manifold spline over a validated mesh: construction, its
+ * control net (reduced control points made from base vertices by a stencil
+ * table), one patch per evaluable face, basis weights with derivatives, and
+ * batched evaluation.
+ *
+ * Parameters follow OpenSubdiv's triangle convention: on face f (triangle index
+ * after fan triangulation), corner 0 is (u, v) = (0, 0), corner 1 is (1, 0),
+ * corner 2 is (0, 1); derivatives are with respect to that u and v.
+ *
+ * A face is evaluable when the spline covers it (faces touching a singular point
+ * may not be, until singular regions are filled). Evaluating a point of a
+ * non-evaluable face gives NaN outputs for that point and the call returns
+ * OSDM_ERR_NOT_EVALUABLE naming the first such face, after all other points are done.
+ *
+ * Thread safety: a spline is immutable after creation. Concurrent calls are safe;
+ * calls that need scratch memory take an osdm_spline_workspace (one per thread),
+ * or allocate their own when given NULL.
+ */
+#ifndef OSDM_SPLINE_H
+#define OSDM_SPLINE_H
+
+#include "osdm/osdm_error.h"
+#include "osdm/osdm_mesh.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct osdm_spline osdm_spline;
+typedef struct osdm_spline_workspace osdm_spline_workspace;
+
+typedef enum osdm_atlas_kind {
+    OSDM_ATLAS_AUTO = 0,        /* holomorphic for closed genus >= 1, cone metric otherwise */
+    OSDM_ATLAS_HOLOMORPHIC = 1,
+    OSDM_ATLAS_CONE = 2
+} osdm_atlas_kind;
+
+typedef struct osdm_spline_options {
+    int degree;                   /* 2 or 3; 0 selects 3 */
+    osdm_atlas_kind atlas;
+    double knot_fraction;         /* knot cloud radius / distance to the nearest opposite edge; <= 0: 0.2 */
+    const double *holomorphic_coefficients; /* optional explicit choice of form (see forms.h) */
+    int num_holomorphic_coefficients;
+    int threads;                  /* construction threads; 0 = all available */
+} osdm_spline_options;
+
+void osdm_spline_options_default(osdm_spline_options *opt);
+
+/* Builds the spline. The mesh must outlive the spline. */
+osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options *opt, osdm_spline **out,
+                               osdm_error *err);
+void osdm_spline_destroy(osdm_spline *s);
+
+int osdm_spline_degree(const osdm_spline *s);
+int osdm_spline_num_faces(const osdm_spline *s);            /* triangles of the mesh */
+int osdm_spline_num_base_vertices(const osdm_spline *s);    /* vertices of the mesh */
+int osdm_spline_num_control_points(const osdm_spline *s);
+int osdm_spline_num_patches(const osdm_spline *s);          /* evaluable faces */
+int osdm_spline_face_evaluable(const osdm_spline *s, int face);
+
+/* Control points from base vertices, a stencil table in CSR form:
+ * control point i = sum_{k = offsets[i]}^{offsets[i+1]-1} weights[k] * base[indices[k]].
+ * The arrays belong to the spline. */
+void osdm_spline_control_stencils(const osdm_spline *s, const int **offsets, const int **indices,
+                                  const double **weights);
+/* control[i * ncomp + c] from base[v * ncomp + c], any ncomp >= 1. */
+osdm_status osdm_spline_control_values(const osdm_spline *s, const double *base, int ncomp, double *control,
+                                       osdm_error *err);
+
+/* The patch of a face: its control points (indices into the control net); the
+ * count is the patch's true size. Returns 0 for a non-evaluable face. */
+int osdm_spline_patch_vertices(const osdm_spline *s, int face, const int **cvs);
+/* Largest patch size over all faces (for sizing weight arrays). */
+int osdm_spline_max_patch_size(const osdm_spline *s);
+
+osdm_status osdm_spline_workspace_create(const osdm_spline *s, osdm_spline_workspace **out, osdm_error *err);
+void osdm_spline_workspace_destroy(osdm_spline_workspace *ws);
+
+/* Basis weights of the face's patch at (u, v): each non-NULL array receives
+ * osdm_spline_patch_vertices(face) weights. ws may be NULL. */
+osdm_status osdm_spline_evaluate_basis(const osdm_spline *s, int face, double u, double v, double *wP, double *wDu,
+                                       double *wDv, double *wDuu, double *wDuv, double *wDvv,
+                                       osdm_spline_workspace *ws, osdm_error *err);
+
+/* Batched evaluation of npoints (faces[i], uv[2i], uv[2i+1]) on control-point data
+ * control[cp * ncomp + c]. Each non-NULL output gets npoints * ncomp values. Runs
+ * on `threads` threads (0 = all); results do not depend on the thread count. */
+typedef struct osdm_eval_output {
+    double *P, *Du, *Dv, *Duu, *Duv, *Dvv;
+} osdm_eval_output;
+
+osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *faces, const double *uv,
+                                 const double *control, int ncomp, const osdm_eval_output *out, int threads,
+                                 osdm_error *err);
+
+/* Singular points of the atlas (zeros of the holomorphic form, cones). */
+typedef struct osdm_spline_singular_point {
+    int vertex;
+    int order;          /* k: the total angle there is 2 pi (k + 1) */
+    int component;
+    double cone_angle;  /* 2 pi (k + 1) */
+} osdm_spline_singular_point;
+
+int osdm_spline_num_singular_points(const osdm_spline *s);
+osdm_spline_singular_point osdm_spline_singular_point_at(const osdm_spline *s, int i);
+
+/* Figures for `osdm info`. */
+typedef struct osdm_spline_info {
+    int degree;
+    int control_points;
+    int patches;
+    int fill_patches;
+    int max_patch_size;
+    double knot_min_margin;       /* min area(Delta^I_beta) / area(I) */
+    int knot_violations;
+    double core_area_fraction;    /* share of the domain area evaluated by the Bezier fast path */
+    double memory_bytes;          /* everything evaluation needs */
+    double seconds_conformal, seconds_atlas, seconds_knots, seconds_control_net, seconds_patches;
+} osdm_spline_info;
+
+void osdm_spline_get_info(const osdm_spline *s, osdm_spline_info *info);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
