@@ -93,40 +93,44 @@ static double angle_between(double ax, double ay, double bx, double by)
     return atan2(ax * by - ay * bx, ax * bx + ay * by);
 }
 
-/* ---- selection by uniformity ---- */
+/* ---- selection by uniformity ----
+ * With m_p(c) = c_i c_j over the pairs p = (i <= j), each face's stretch is
+ * s_f(c) = sum_p s_fp m_p, so N(c) = sum_f A_f s_f^2 = m' Q m and D(c) = sum_f A_f s_f
+ * = d' m with Q and d summed over the faces once: every evaluation of U is then
+ * independent of the mesh size. */
 typedef struct select_ctx {
-    int n, nf;
-    const double *S;   /* nf * n * n: per-face stretch forms */
-    const double *A;   /* nf areas */
+    int n, np;
+    int pi[136], pj[136]; /* pairs (i <= j) */
+    double *Q;            /* np x np */
+    double d[136];
     double area;
 } select_ctx;
 
 /* U(c) and optionally its gradient. */
 static double uniformity_eval(const select_ctx *x, const double *c, double *grad)
 {
-    const int n = x->n;
-    double N = 0, D = 0;
-    double gN[16] = {0}, gD[16] = {0};
-    for (int f = 0; f < x->nf; ++f) {
-        const double *S = x->S + (size_t)f * n * n;
-        double Sc[16], s = 0;
-        for (int i = 0; i < n; ++i) {
-            double v = 0;
-            for (int j = 0; j < n; ++j) v += S[i * n + j] * c[j];
-            Sc[i] = v;
-            s += c[i] * v;
-        }
-        N += x->A[f] * s * s;
-        D += x->A[f] * s;
-        if (grad)
-            for (int i = 0; i < n; ++i) {
-                gN[i] += x->A[f] * 2 * s * 2 * Sc[i];
-                gD[i] += x->A[f] * 2 * Sc[i];
-            }
+    const int n = x->n, np = x->np;
+    double mv[136], Qm[136], N = 0, D = 0;
+    for (int p = 0; p < np; ++p) mv[p] = c[x->pi[p]] * c[x->pj[p]];
+    for (int p = 0; p < np; ++p) {
+        double v = 0;
+        for (int q = 0; q < np; ++q) v += x->Q[p * np + q] * mv[q];
+        Qm[p] = v;
+        N += mv[p] * v;
+        D += x->d[p] * mv[p];
     }
     if (!(D > 0)) return INFINITY;
-    if (grad)
+    if (grad) {
+        double gN[16] = {0}, gD[16] = {0};
+        for (int p = 0; p < np; ++p) {
+            int i = x->pi[p], j = x->pj[p];
+            gN[i] += 2 * Qm[p] * c[j];
+            gN[j] += 2 * Qm[p] * c[i];
+            gD[i] += x->d[p] * c[j];
+            gD[j] += x->d[p] * c[i];
+        }
         for (int i = 0; i < n; ++i) grad[i] = x->area * (gN[i] * D - 2 * N * gD[i]) / (D * D * D);
+    }
     return x->area * N / (D * D) - 1;
 }
 
@@ -268,18 +272,24 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
         }
     }
 
-    /* 4. Selection: per-face stretch forms S_f = (G^T G + G*^T G*) / 2. */
+    /* 4. Selection: per-face stretch forms S_f = (G^T G + G*^T G*) / 2, folded into Q and d. */
     double *coef = out->coefficients + cs->coef_offset;
-    int nfc = 0;
-    for (int t = 0; t < nf; ++t) nfc += m->tri_comp[t] == comp;
-    double *S = malloc(sizeof *S * (size_t)nfc * n * n), *A = malloc(sizeof *A * (size_t)nfc);
-    if (!S || !A) { free(S); free(A); return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory"); }
-    select_ctx sx = {n, nfc, S, A, 0};
-    for (int t = 0, fi = 0; t < nf; ++t) {
+    select_ctx sx;
+    memset(&sx, 0, sizeof sx);
+    sx.n = n;
+    for (int i = 0; i < n; ++i)
+        for (int j = i; j < n; ++j) {
+            sx.pi[sx.np] = i;
+            sx.pj[sx.np] = j;
+            ++sx.np;
+        }
+    sx.Q = calloc((size_t)sx.np * sx.np, sizeof *sx.Q);
+    if (!sx.Q) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int t = 0; t < nf; ++t) {
         if (m->tri_comp[t] != comp) continue;
         double q[3][2];
         face_frame(m, t, q);
-        double gr[16][2], gc[16][2];
+        double gr[16][2], gc[16][2], sf[136];
         for (int i = 0; i < 2 * n; ++i) {
             const double *f = i < n ? w + (size_t)i * ne : conj + (size_t)(i - n) * ne;
             double a01 = form_at(m, f, 3 * t), a02 = -form_at(m, f, 3 * t + 2);
@@ -289,14 +299,21 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
             dst[0] = gx;
             dst[1] = gy;
         }
-        double *Sf = S + (size_t)fi * n * n;
-        for (int i = 0; i < n; ++i)
-            for (int j = 0; j < n; ++j)
-                Sf[i * n + j] = 0.5 * (gr[i][0] * gr[j][0] + gr[i][1] * gr[j][1] + gc[i][0] * gc[j][0] + gc[i][1] * gc[j][1]);
-        A[fi] = 0.5 * q[1][0] * q[2][1];
-        sx.area += A[fi];
-        ++fi;
+        double A = 0.5 * q[1][0] * q[2][1];
+        for (int p = 0; p < sx.np; ++p) {
+            int i = sx.pi[p], j = sx.pj[p];
+            double S = 0.5 * (gr[i][0] * gr[j][0] + gr[i][1] * gr[j][1] + gc[i][0] * gc[j][0] + gc[i][1] * gc[j][1]);
+            sf[p] = (i == j ? 1 : 2) * S;
+            sx.d[p] += A * sf[p];
+        }
+        for (int p = 0; p < sx.np; ++p) {
+            double ap = A * sf[p];
+            for (int r = p; r < sx.np; ++r) sx.Q[p * sx.np + r] += ap * sf[r];
+        }
+        sx.area += A;
     }
+    for (int p = 0; p < sx.np; ++p)
+        for (int r = 0; r < p; ++r) sx.Q[p * sx.np + r] = sx.Q[r * sx.np + p];
     if (given) {
         memcpy(coef, given, sizeof(double) * (size_t)n);
         double u = uniformity_eval(&sx, coef, NULL);
@@ -305,8 +322,7 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
         double u = select_uniform(&sx, coef);
         cs->uniformity = u > 0 ? sqrt(u) : 0;
     }
-    free(S);
-    free(A);
+    free(sx.Q);
     if (!isfinite(cs->uniformity))
         return osdm_fail(err, OSDM_ERR_NUMERICAL, "component %d: the selected holomorphic form vanishes", comp);
 
