@@ -33,7 +33,7 @@ const char *osdm_status_name(osdm_status s)
 int osdm_status_class(osdm_status s)
 {
     if (s == OSDM_OK) return 0;
-    if (s == OSDM_ERR_INVALID_ARGUMENT || s == OSDM_ERR_UNSUPPORTED) return 1;
+    if (s == OSDM_ERR_INVALID_ARGUMENT) return 1;
     if (s == OSDM_ERR_NUMERICAL || s == OSDM_ERR_NOT_EVALUABLE) return 3;
     return 2;
 }

@@ -12,7 +12,7 @@ typedef enum osdm_status {
     /* usage */
     OSDM_ERR_INVALID_ARGUMENT = 1,  /* a NULL pointer, a negative size, an unknown option */
     OSDM_ERR_OUT_OF_MEMORY = 2,
-    OSDM_ERR_UNSUPPORTED = 3,       /* valid input this build or this method cannot handle */
+    OSDM_ERR_UNSUPPORTED = 3,       /* input this build or this method cannot handle (an input error) */
     /* input */
     OSDM_ERR_IO = 10,               /* file cannot be opened or read (missing, directory, permission) */
     OSDM_ERR_PARSE = 11,            /* malformed or truncated file */
