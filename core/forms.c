@@ -69,23 +69,16 @@ static double dense_solve(double *a, double *b, int n, int nrhs)
     return fabs(det);
 }
 
-/* Corner geometry of triangle t in its own 2-D frame: q[0] = 0, q[1] = (l0, 0), q[2]. */
+/* Corner geometry of triangle t in its own 2-D frame: q[0] = 0, q[1] = (l0, 0), q[2],
+ * from the three edge lengths of the domain metric. */
 static void face_frame(const osdm_mesh *m, int t, double q[3][2])
 {
-    const double *p0 = m->pos + 3 * m->tri[3 * t], *p1 = m->pos + 3 * m->tri[3 * t + 1],
-                 *p2 = m->pos + 3 * m->tri[3 * t + 2];
-    double e0[3], e1[3];
-    for (int k = 0; k < 3; ++k) {
-        e0[k] = p1[k] - p0[k];
-        e1[k] = p2[k] - p0[k];
-    }
-    double l0 = sqrt(e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2]);
-    double x = (e1[0] * e0[0] + e1[1] * e0[1] + e1[2] * e0[2]) / l0;
-    double cx = e0[1] * e1[2] - e0[2] * e1[1], cy = e0[2] * e1[0] - e0[0] * e1[2], cz = e0[0] * e1[1] - e0[1] * e1[0];
-    double y = sqrt(cx * cx + cy * cy + cz * cz) / l0;
+    double l0 = osdm_mesh_he_length(m, 3 * t), l1 = osdm_mesh_he_length(m, 3 * t + 1),
+           l2 = osdm_mesh_he_length(m, 3 * t + 2);
+    double x = (l0 * l0 + l2 * l2 - l1 * l1) / (2 * l0);
     q[0][0] = 0; q[0][1] = 0;
     q[1][0] = l0; q[1][1] = 0;
-    q[2][0] = x; q[2][1] = y;
+    q[2][0] = x; q[2][1] = sqrt(fmax(l2 * l2 - x * x, 0));
 }
 
 static double angle_between(double ax, double ay, double bx, double by)
@@ -444,8 +437,7 @@ static osdm_status merge_zeros(const osdm_mesh *m, osdm_holomorphic *out, osdm_e
     }
     for (int e = 0; e < m->ne; ++e) {
         int h = m->edge_he[e], a = osdm_he_origin(m, h), b = osdm_he_dest(m, h);
-        const double *pa = m->pos + 3 * a, *pb = m->pos + 3 * b;
-        double len = sqrt((pa[0] - pb[0]) * (pa[0] - pb[0]) + (pa[1] - pb[1]) * (pa[1] - pb[1]) + (pa[2] - pb[2]) * (pa[2] - pb[2]));
+        double len = osdm_mesh_he_length(m, h);
         double r = hypot(out->omega[2 * e], out->omega[2 * e + 1]) / len;
         scale[a] += r;
         scale[b] += r;

@@ -156,7 +156,10 @@ osdm_status osdm_harmonic_project(const osdm_mesh *m, int comp, osdm_laplacian_k
             }
         }
     }
-    if ((st = osdm_cotangents_from_positions(m->nv, m->pos, nt, tri, cot, NULL, err))) goto done;
+    if (m->pos) st = osdm_cotangents_from_positions(m->nv, m->pos, nt, tri, cot, NULL, err);
+    else
+        for (int h = 0; h < 3 * nt; ++h) cot[h] = 1 / sqrt(3.0); /* equilateral metric */
+    if (st) goto done;
     for (int h = 0; h < 3 * nt; ++h) {
         int g = twin[h];
         if (g >= 0 && g < h) continue;
@@ -170,7 +173,9 @@ osdm_status osdm_harmonic_project(const osdm_mesh *m, int comp, osdm_laplacian_k
             st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
             goto done;
         }
-        st = osdm_edge_lengths_from_positions(m->nv, m->pos, nt, tri, len, err);
+        if (m->pos) st = osdm_edge_lengths_from_positions(m->nv, m->pos, nt, tri, len, err);
+        else
+            for (int h = 0; h < 3 * nt; ++h) len[h] = 1;
         osdm_delaunay_options dopt;
         osdm_delaunay_options_default(&dopt);
         dopt.nforms = n;

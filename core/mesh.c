@@ -101,7 +101,7 @@ static osdm_status check_desc(const osdm_mesh_desc *d, int *ntri_out, osdm_error
     if (d->num_vertices == 0 || d->num_faces == 0)
         return osdm_fail(err, OSDM_ERR_EMPTY_MESH, "empty mesh: %d vertices, %d faces",
                          d->num_vertices, d->num_faces);
-    if (!d->positions || !d->face_vertices)
+    if (!d->face_vertices)
         return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "mesh descriptor has NULL arrays");
     long long ntri = 0, nidx = 0;
     for (int f = 0; f < d->num_faces; ++f) {
@@ -124,7 +124,7 @@ static osdm_status check_desc(const osdm_mesh_desc *d, int *ntri_out, osdm_error
                                  d->num_vertices);
         }
     }
-    for (int v = 0; v < d->num_vertices; ++v)
+    for (int v = 0; d->positions && v < d->num_vertices; ++v)
         for (int k = 0; k < 3; ++k)
             if (!isfinite(d->positions[3 * v + k]))
                 return osdm_fail(err, OSDM_ERR_NONFINITE, "vertex %d has a non-finite coordinate", v);
@@ -140,6 +140,7 @@ static osdm_status check_degenerate(const osdm_mesh *m, osdm_error *err)
             return osdm_fail(err, OSDM_ERR_DEGENERATE_FACE,
                              "face %d is degenerate: triangle %d repeats a vertex (%d, %d, %d)",
                              m->tri_poly[t], t, c[0], c[1], c[2]);
+        if (!m->pos) continue;
         const double *p0 = m->pos + 3 * c[0], *p1 = m->pos + 3 * c[1], *p2 = m->pos + 3 * c[2];
         double e1[3], e2[3], e3[3], n[3];
         for (int k = 0; k < 3; ++k) {
@@ -338,7 +339,7 @@ osdm_status osdm_mesh_create(const osdm_mesh_desc *d, osdm_mesh **out, osdm_erro
     m->nf = ntri;
     m->npoly = d->num_faces;
     const size_t nh = (size_t)3 * (size_t)ntri;
-    m->pos = malloc(sizeof *m->pos * 3 * (size_t)m->nv);
+    m->pos = d->positions ? malloc(sizeof *m->pos * 3 * (size_t)m->nv) : NULL;
     m->tri = malloc(sizeof *m->tri * nh);
     m->tri_poly = malloc(sizeof *m->tri_poly * (size_t)ntri);
     m->twin = malloc(sizeof *m->twin * nh);
@@ -350,12 +351,12 @@ osdm_status osdm_mesh_create(const osdm_mesh_desc *d, osdm_mesh **out, osdm_erro
     edge_key *keys = malloc(sizeof *keys * nh);
     int *scratch = malloc(sizeof *scratch * ((size_t)ntri > (size_t)m->nv ? (size_t)ntri : (size_t)m->nv));
     signed char *flip = malloc((size_t)ntri);
-    if (!m->pos || !m->tri || !m->tri_poly || !m->twin || !m->he_edge || !m->edge_he || !m->vert_he ||
+    if ((d->positions && !m->pos) || !m->tri || !m->tri_poly || !m->twin || !m->he_edge || !m->edge_he || !m->vert_he ||
         !m->tri_comp || !m->vert_comp || !keys || !scratch || !flip) {
         st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory for a mesh of %d triangles", ntri);
         goto done;
     }
-    memcpy(m->pos, d->positions, sizeof *m->pos * 3 * (size_t)m->nv);
+    if (m->pos) memcpy(m->pos, d->positions, sizeof *m->pos * 3 * (size_t)m->nv);
     {
         int t = 0;
         long long at = 0;

@@ -7,6 +7,8 @@
 #ifndef OSDM_INTERNAL_MESH_H
 #define OSDM_INTERNAL_MESH_H
 
+#include <math.h>
+
 #include "osdm/osdm_mesh.h"
 
 struct osdm_mesh {
@@ -16,7 +18,7 @@ struct osdm_mesh {
     int ne;              /* undirected edges */
     int npoly;           /* input faces */
     int nreoriented;     /* triangles whose orientation was flipped on input */
-    double *pos;         /* 3 * nv */
+    double *pos;         /* 3 * nv; NULL: no positions, the domain metric is equilateral */
     int *tri;            /* 3 * nf */
     int *tri_poly;       /* nf: input face */
     int *twin;           /* 3 * nf: opposite half-edge, -1 on the boundary */
@@ -40,5 +42,14 @@ static inline int osdm_he_origin(const osdm_mesh *m, int h) { return m->tri[h]; 
 static inline int osdm_he_dest(const osdm_mesh *m, int h) { return m->tri[osdm_he_next(h)]; }
 /* Next outgoing half-edge of the same vertex, counter-clockwise; -1 past a boundary. */
 static inline int osdm_he_rotate_ccw(const osdm_mesh *m, int h) { return m->twin[osdm_he_prev(h)]; }
+
+/* Length of half-edge h in the domain metric (1 for the equilateral metric). */
+static inline double osdm_mesh_he_length(const osdm_mesh *m, int h)
+{
+    if (!m->pos) return 1.0;
+    const double *a = m->pos + 3 * osdm_he_origin(m, h), *b = m->pos + 3 * osdm_he_dest(m, h);
+    double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+    return sqrt(dx * dx + dy * dy + dz * dz);
+}
 
 #endif

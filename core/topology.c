@@ -56,13 +56,7 @@ static heap_item heap_pop(heap *hp)
     return top;
 }
 
-static double edge_length(const osdm_mesh *m, int e)
-{
-    int h = m->edge_he[e];
-    const double *a = m->pos + 3 * osdm_he_origin(m, h), *b = m->pos + 3 * osdm_he_dest(m, h);
-    double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-    return sqrt(dx * dx + dy * dy + dz * dz);
-}
+static double edge_length(const osdm_mesh *m, int e) { return osdm_mesh_he_length(m, m->edge_he[e]); }
 
 static int uf_find(int *p, int x)
 {

@@ -248,6 +248,34 @@ static void test_laplacian_choice(void **s)
     osdm_mesh_arrays_free(&a);
 }
 
+/* Without positions the domain metric is equilateral. A valence-6 torus is then a
+ * flat torus tiled by equilateral triangles: the holomorphic form maps every face to
+ * an equilateral triangle (angle distortion at rounding level) and has no zeros. */
+static void test_equilateral_metric(void **s)
+{
+    (void)s;
+    test_mesh t = tm_torus(24, 12, 2, 0.7);
+    osdm_mesh_desc d = {t.nv, NULL, t.nf, NULL, t.tri};
+    osdm_mesh *m = NULL;
+    osdm_error err;
+    assert_int_equal(osdm_mesh_create(&d, &m, &err), OSDM_OK);
+    assert_null(osdm_mesh_positions(m));
+    figures f = check_structure(m, "equilateral");
+    print_message("equilateral torus: angle distortion max %.2e, |J^2+I| %.2e\n", f.angle_max, f.star);
+    assert_int_equal(f.nsing, 0);
+    assert_true(f.angle_max < 1e-9);
+    assert_true(f.star < 1e-9);
+    osdm_mesh_destroy(m);
+    /* A genus-2 surface works too, with its 2g - 2 = 2 zeros. */
+    test_mesh c = tm_torus_chain(2, 16, 8);
+    osdm_mesh_desc dc = {c.nv, NULL, c.nf, NULL, c.tri};
+    assert_int_equal(osdm_mesh_create(&dc, &m, &err), OSDM_OK);
+    check_structure(m, "equilateral 2-torus");
+    osdm_mesh_destroy(m);
+    tm_free(&c);
+    tm_free(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -258,6 +286,7 @@ int main(void)
         cmocka_unit_test(test_genus0_refused),
         cmocka_unit_test(test_explicit_coefficients),
         cmocka_unit_test(test_laplacian_choice),
+        cmocka_unit_test(test_equilateral_metric),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

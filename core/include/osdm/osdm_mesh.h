@@ -12,6 +12,9 @@
  * non-orientable components. A component given with inconsistent orientation is
  * re-oriented (the count is reported), never refused. Vertices no face uses are
  * kept (indices stay the caller's) but take no part in topology.
+ * Positions define the domain metric (the conformal structure of the spline).
+ * Without positions the metric is equilateral (every edge of length 1), as
+ * OpenSubdiv's topology-only descriptors need; zero-area checks are then moot.
  * Note: OpenSubdiv accepts some of these inputs (non-manifold, non-orientable);
  * osd_manifold refuses them because the spline needs a manifold domain.
  */
@@ -28,7 +31,7 @@ typedef struct osdm_mesh osdm_mesh;
 
 typedef struct osdm_mesh_desc {
     int num_vertices;
-    const double *positions;    /* 3 * num_vertices */
+    const double *positions;    /* 3 * num_vertices; NULL: topology only, equilateral domain metric */
     int num_faces;
     const int *face_sizes;      /* num_faces corner counts; NULL means all triangles */
     const int *face_vertices;   /* sum of face_sizes indices, counter-clockwise */
@@ -51,7 +54,7 @@ int osdm_mesh_num_triangles(const osdm_mesh *mesh);
 int osdm_mesh_num_edges(const osdm_mesh *mesh);
 int osdm_mesh_num_input_faces(const osdm_mesh *mesh);
 int osdm_mesh_num_reoriented_faces(const osdm_mesh *mesh);
-const double *osdm_mesh_positions(const osdm_mesh *mesh);      /* 3 * num_vertices */
+const double *osdm_mesh_positions(const osdm_mesh *mesh);      /* 3 * num_vertices, NULL if none were given */
 const int *osdm_mesh_triangles(const osdm_mesh *mesh);         /* 3 * num_triangles, consistently oriented */
 const int *osdm_mesh_triangle_faces(const osdm_mesh *mesh);    /* input face of each triangle */
 
