@@ -38,7 +38,9 @@ static void test_empty(void **s)
     osdm_error err;
     assert_int_equal(create(0, tet_pos, 4, NULL, tet_tri, &err, NULL), OSDM_ERR_EMPTY_MESH);
     assert_int_equal(create(4, tet_pos, 0, NULL, tet_tri, &err, NULL), OSDM_ERR_EMPTY_MESH);
-    assert_int_equal(create(4, NULL, 4, NULL, tet_tri, &err, NULL), OSDM_ERR_INVALID_ARGUMENT);
+    assert_int_equal(create(4, tet_pos, 4, NULL, NULL, &err, NULL), OSDM_ERR_INVALID_ARGUMENT);
+    /* No positions: topology only (equilateral metric). */
+    assert_int_equal(create(4, NULL, 4, NULL, tet_tri, &err, NULL), OSDM_OK);
     assert_int_equal(create(-1, tet_pos, 4, NULL, tet_tri, &err, NULL), OSDM_ERR_INVALID_ARGUMENT);
     osdm_mesh *m = NULL;
     assert_int_equal(osdm_mesh_create(NULL, &m, &err), OSDM_ERR_INVALID_ARGUMENT);
