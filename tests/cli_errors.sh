@@ -26,6 +26,7 @@ expect 1 "no mesh given" info
 expect 1 "unknown option" info "$meshes/eight.off" --frobnicate
 expect 2 "osdm: error: .*No such file" info "$tmp/missing.obj"
 expect 2 "osdm: error: " info "$tmp"
+: >"$tmp/mesh.xyz"
 expect 2 "osdm: error: .*extension" info "$tmp/mesh.xyz"
 expect 2 "non-orientable" info "$meshes/bad/moebius.obj"
 expect 2 "non-manifold vertex" info "$meshes/bad/hourglass_ico.obj"
