@@ -41,3 +41,22 @@ foreach(src ${OSDM_CLI_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_test(NAME ${name} COMMAND sh ${src} $<TARGET_FILE:osdm> ${OSDM_SHARED_MESHES} ${PROJECT_SOURCE_DIR})
 endforeach()
+if(OSDM_SANITIZE AND TEST cli_install)
+  # The installed libraries are instrumented: the consumer must link the runtimes too.
+  set_tests_properties(cli_install PROPERTIES ENVIRONMENT "OSDM_CONSUMER_FLAGS=-fsanitize=address,undefined")
+endif()
+
+# test_cmp_*: the comparison harness (compare/), linked to osdm_compare; in builds
+# without it (no OpenSubdiv or Embree) they are not built and show as disabled.
+foreach(src ${OSDM_CXX_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  if(NOT name MATCHES "^test_cmp_")
+    continue()
+  endif()
+  if(TARGET osdm_compare)
+    target_link_libraries(${name} PRIVATE osdm_compare)
+  else()
+    set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    set_tests_properties(${name} PROPERTIES DISABLED TRUE)
+  endif()
+endforeach()

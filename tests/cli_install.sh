@@ -7,7 +7,8 @@ build=$(cd "$(dirname "$osdm")/.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
-cmake -S "$src/tests/install_consumer" -B "$tmp/build" -DCMAKE_PREFIX_PATH="$tmp/prefix" >/dev/null
+cmake -S "$src/tests/install_consumer" -B "$tmp/build" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
+    -DCMAKE_EXE_LINKER_FLAGS="${OSDM_CONSUMER_FLAGS:-}" >/dev/null
 cmake --build "$tmp/build" >/dev/null
 "$tmp/build/consumer_c"
 "$tmp/build/consumer_cxx" "$src/data/eight.off"
