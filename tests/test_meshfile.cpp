@@ -541,6 +541,7 @@ void withoutOpenMesh(void **)
     writeFile(path("x.ply"), tetraPlyAscii());
     assert_int_equal(r.read(path("x.ply")), OSDM_ERR_UNSUPPORTED);
     assertContains(r.err.message, "PLY input needs a build with OpenMesh");
+    writeFile(path("x.stl"), "solid x\nendsolid x\n");
     assert_int_equal(r.read(path("x.stl")), OSDM_ERR_UNSUPPORTED);
     assertContains(r.err.message, "STL input needs a build with OpenMesh");
 }
