@@ -8,6 +8,7 @@ option(OSDM_WITH_OPENMESH "Build the parts that need OpenMesh (PLY/STL input)" O
 option(OSDM_WERROR "Treat warnings as errors" OFF)
 option(OSDM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OSDM_BUILD_TESTS "Build the tests" ON)
+option(OSDM_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only)" OFF)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)

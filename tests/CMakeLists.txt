@@ -60,3 +60,8 @@ foreach(src ${OSDM_CXX_TESTS})
     set_tests_properties(${name} PROPERTIES DISABLED TRUE)
   endif()
 endforeach()
+add_subdirectory(fuzz) # libFuzzer harnesses; only with -DOSDM_FUZZ=ON (tests/fuzz/CMakeLists.txt)
+
+if(OSDM_WITH_OPENSUBDIV)
+  add_subdirectory(swap_example)
+endif()

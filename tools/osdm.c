@@ -5,19 +5,107 @@
 #include <string.h>
 #include <time.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "osd_manifold/meshFile.h"
 #include "osdm_cli.h"
+#include "osdm_cmp_cli.h"
 
 static const char usage_text[] =
     "usage: osdm <command> [options]\n"
     "\n"
     "commands:\n"
-    "  info MESH [--json]        topology, holomorphic 1-form, singular points of a mesh\n"
+    "  info MESH [--json]        topology, holomorphic 1-form, singular points, spline figures of a mesh\n"
     "  uv MESH -o OUT.obj        texture coordinates from the holomorphic 1-form [--checker N]\n"
+    "  eval MESH --coords FILE|- evaluate the spline at lines 'face u v': P Du Dv Duu Duv Dvv (18 numbers)\n"
+    "  tessellate MESH --rate R -o OUT.obj|OUT.ply\n"
+    "                            uniform tessellation, R segments per edge, welded, with normals\n"
+    OSDM_CMP_USAGE_LINES
+    "  bench MESH --spline-only [--rate R] [--json]\n"
+    "                            the spline alone: throughput (P+Du+Dv, 1 and all threads), fast-path\n"
+    "                            share, construction per stage, memory (plain bench without OpenSubdiv)\n"
     "  help                      this text\n"
     "\n"
-    "MESH is an .obj, .off, .ply or .stl file. Exit status: 0 success, 1 usage error,\n"
-    "2 invalid input, 3 numerical failure.\n";
+    "spline options (info, eval, tessellate, bench):\n"
+    "  --degree 2|3              spline degree (default 3)\n"
+    "  --atlas auto|holomorphic  affine atlas (default auto; the cone metric comes later)\n"
+    "  --threads N               threads for construction and evaluation (default: all)\n"
+    "  --knot-fraction F         knot cloud radius / distance to the nearest opposite edge (default 0.2)\n"
+    "\n"
+    "MESH is an .obj, .off, .ply or .stl file. Face ids are triangle ids after fan triangulation;\n"
+    "(u, v) follow OpenSubdiv's triangle convention (corner 0 at (0,0), 1 at (1,0), 2 at (0,1)).\n"
+    "Exit status: 0 success, 1 usage error, 2 invalid input, 3 numerical failure (or a face the\n"
+    "spline does not cover yet, next to a singular point).\n";
+
+const char cli_common_help[] =
+    "  --degree 2|3  --atlas auto|holomorphic  --threads N  --knot-fraction F   (see 'osdm help')\n";
+
+void cli_options_init(cli_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->degree = 3;
+    o->atlas = "auto";
+}
+
+int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options *o)
+{
+    const char *a = argv[*i];
+    int has = *i + 1 < argc;
+    char *end;
+    if (!strcmp(a, "--degree")) {
+        if (!has) return cli_usage_error("%s: --degree needs a value", cmd), -1;
+        long d = strtol(argv[++*i], &end, 10);
+        if (*end || (d != 2 && d != 3)) return cli_usage_error("%s: --degree must be 2 or 3", cmd), -1;
+        o->degree = (int)d;
+        return 1;
+    }
+    if (!strcmp(a, "--threads")) {
+        if (!has) return cli_usage_error("%s: --threads needs a value", cmd), -1;
+        long t = strtol(argv[++*i], &end, 10);
+        if (*end || t < 1 || t > 4096) return cli_usage_error("%s: --threads must be a positive integer", cmd), -1;
+        o->threads = (int)t;
+        return 1;
+    }
+    if (!strcmp(a, "--knot-fraction")) {
+        if (!has) return cli_usage_error("%s: --knot-fraction needs a value", cmd), -1;
+        double f = strtod(argv[++*i], &end);
+        if (*end || !(f > 0 && f < 0.5)) return cli_usage_error("%s: --knot-fraction must be in (0, 0.5)", cmd), -1;
+        o->knot_fraction = f;
+        return 1;
+    }
+    if (!strcmp(a, "--atlas")) {
+        if (!has) return cli_usage_error("%s: --atlas needs a value", cmd), -1;
+        const char *v = argv[++*i];
+        if (strcmp(v, "auto") && strcmp(v, "holomorphic") && strcmp(v, "cone"))
+            return cli_usage_error("%s: unknown atlas '%s' (auto, holomorphic or cone)", cmd, v), -1;
+        o->atlas = v;
+        return 1;
+    }
+    return 0;
+}
+
+osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spline **out, osdm_error *err)
+{
+    osdm_spline_options so;
+    osdm_spline_options_default(&so);
+    so.degree = o->degree;
+    so.threads = o->threads;
+    if (o->knot_fraction > 0) so.knot_fraction = o->knot_fraction;
+    so.atlas = !strcmp(o->atlas, "holomorphic") ? OSDM_ATLAS_HOLOMORPHIC
+                                                : (!strcmp(o->atlas, "cone") ? OSDM_ATLAS_CONE : OSDM_ATLAS_AUTO);
+    return osdm_spline_create(m, &so, out, err);
+}
+
+int cli_max_threads(void)
+{
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
 
 double cli_now(void)
 {
@@ -82,5 +170,18 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "info")) return cmd_info(argc - 2, argv + 2);
     if (!strcmp(cmd, "uv")) return cmd_uv(argc - 2, argv + 2);
+    if (!strcmp(cmd, "eval")) return cmd_eval(argc - 2, argv + 2);
+    if (!strcmp(cmd, "tessellate")) return cmd_tessellate(argc - 2, argv + 2);
+    if (!strcmp(cmd, "bench")) {
+        int spline_only = 0;
+        for (int i = 2; i < argc; ++i) spline_only |= !strcmp(argv[i], "--spline-only");
+#ifndef OSDM_HAVE_COMPARE
+        spline_only = 1;
+#endif
+        return spline_only ? cmd_bench_spline(argc - 2, argv + 2) : cmd_bench(argc - 2, argv + 2);
+    }
+    if (!strcmp(cmd, "compare")) return cmd_compare(argc - 2, argv + 2);
+    if (!strcmp(cmd, "render")) return cmd_render(argc - 2, argv + 2);
+    if (!strcmp(cmd, "demo")) return cmd_demo(argc - 2, argv + 2);
     return cli_usage_error("unknown command '%s'", cmd);
 }

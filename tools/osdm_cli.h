@@ -4,6 +4,7 @@
 
 #include "osdm/osdm_error.h"
 #include "osdm/osdm_mesh.h"
+#include "osdm/osdm_spline.h"
 
 enum { EXIT_USAGE = 1, EXIT_INPUT = 2, EXIT_NUMERICAL = 3 };
 
@@ -14,7 +15,22 @@ typedef struct cli_options {
     int degree;             /* --degree, default 3 */
     const char *atlas;      /* --atlas auto|holomorphic|cone */
     int threads;            /* --threads, 0 = all */
+    double knot_fraction;   /* --knot-fraction, 0 = the library's default */
 } cli_options;
+
+/* Defaults: degree 3, atlas "auto", all threads, default knot fraction. */
+void cli_options_init(cli_options *o);
+/* The common spline options (--degree 2|3, --atlas A, --threads N, --knot-fraction F) at argv[*i]:
+ * returns 1 when consumed (*i then points at the option's value), 0 when argv[*i] is not one of
+ * them, -1 after printing a usage error. `cmd` names the subcommand in messages. */
+int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options *o);
+/* Help lines for the common options. */
+extern const char cli_common_help[];
+
+/* Builds the spline of a mesh with the common options (the mesh must outlive it). */
+osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spline **out, osdm_error *err);
+/* Number of threads "all threads" means here. */
+int cli_max_threads(void);
 
 /* Prints "osdm: error: <message>" and returns the exit code of the status class. */
 int cli_fail(const osdm_error *err);
@@ -30,5 +46,10 @@ double cli_now(void);
 
 int cmd_info(int argc, char **argv);
 int cmd_uv(int argc, char **argv);
+int cmd_eval(int argc, char **argv);
+int cmd_tessellate(int argc, char **argv);
+/* `osdm bench --spline-only` (and `osdm bench` in builds without the comparison harness):
+ * the spline's figures alone. */
+int cmd_bench_spline(int argc, char **argv);
 
 #endif

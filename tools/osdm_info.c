@@ -1,4 +1,5 @@
-/* osdm_info.c: `osdm info MESH [--json]`: what the library knows about a mesh. */
+/* osdm_info.c: `osdm info MESH [--json]`: what the library knows about a mesh:
+ * topology, the holomorphic 1-form's structure and the spline built on it. */
 #include <cjson/cJSON.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -6,12 +7,14 @@
 
 #include "forms.h"
 #include "osdm_cli.h"
+#include "patch.h"
 #include "topology.h"
 
 static const char info_help[] =
-    "usage: osdm info MESH [--json] [--atlas auto|holomorphic]\n"
+    "usage: osdm info MESH [--json] [spline options]\n"
     "  topology, and for closed components of genus >= 1 the holomorphic 1-form's\n"
-    "  structure: singular points (its zeros), flipped faces, conformal figures\n";
+    "  structure (singular points: its zeros; flipped faces; conformal figures) and the\n"
+    "  spline's: degree, control points, patches, knot validity, memory\n";
 
 static void add_conformal(cJSON *o, const osdm_mesh *m, const osdm_holomorphic *h)
 {
@@ -53,21 +56,24 @@ static void add_conformal(cJSON *o, const osdm_mesh *m, const osdm_holomorphic *
 
 int cmd_info(int argc, char **argv)
 {
-    const char *path = NULL, *atlas = "auto";
-    int json = 0;
+    cli_options co;
+    cli_options_init(&co);
     for (int i = 0; i < argc; ++i) {
-        if (!strcmp(argv[i], "--json")) json = 1;
-        else if (!strcmp(argv[i], "--atlas") && i + 1 < argc) atlas = argv[++i];
+        int r = cli_parse_common("info", argc, argv, &i, &co);
+        if (r < 0) return EXIT_USAGE;
+        if (r > 0) continue;
+        if (!strcmp(argv[i], "--json")) co.json = 1;
         else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             fputs(info_help, stdout);
+            fputs(cli_common_help, stdout);
             return 0;
         } else if (argv[i][0] == '-' && argv[i][1]) return cli_usage_error("info: unknown option '%s'", argv[i]);
-        else if (!path) path = argv[i];
+        else if (!co.mesh_path) co.mesh_path = argv[i];
         else return cli_usage_error("info: more than one mesh given");
     }
+    const char *path = co.mesh_path, *atlas = co.atlas;
+    const int json = co.json;
     if (!path) return cli_usage_error("info: no mesh given");
-    if (strcmp(atlas, "auto") && strcmp(atlas, "holomorphic"))
-        return cli_usage_error("info: unknown atlas '%s' (auto or holomorphic; cone comes later)", atlas);
 
     osdm_error err = {OSDM_OK, ""};
     osdm_mesh *m = NULL;
@@ -75,23 +81,26 @@ int cmd_info(int argc, char **argv)
     if (cli_load_mesh(path, &m, &t_read, &t_build, &err)) return cli_fail(&err);
 
     osdm_homology hb;
-    osdm_holomorphic h;
-    int have_forms = 0;
     double t0 = cli_now();
     if (osdm_homology_compute(m, &hb, &err)) {
         osdm_mesh_destroy(m);
         return cli_fail(&err);
     }
     double t_homology = cli_now() - t0;
-    t0 = cli_now();
-    osdm_status st = osdm_holomorphic_compute(m, &hb, NULL, &h, &err);
-    double t_forms = cli_now() - t0;
-    if (st == OSDM_OK) have_forms = 1;
-    else if (st != OSDM_ERR_TOPOLOGY || !strcmp(atlas, "holomorphic")) {
+    /* the spline (homology, holomorphic form, atlas, knots, control net, patches) */
+    osdm_spline *sp = NULL;
+    osdm_status st = cli_build_spline(m, &co, &sp, &err);
+    if (st != OSDM_OK && (st != OSDM_ERR_TOPOLOGY || strcmp(atlas, "auto"))) {
         osdm_homology_free(&hb);
         osdm_mesh_destroy(m);
         return cli_fail(&err);
     }
+    const int have_forms = sp != NULL;
+    const osdm_holomorphic *hp = have_forms ? osdm_spline_holomorphic(sp) : NULL;
+    osdm_spline_info si;
+    memset(&si, 0, sizeof si);
+    si.degree = co.degree;
+    if (sp) osdm_spline_get_info(sp, &si);
 
     osdm_component_info tot = osdm_mesh_totals(m);
     cJSON *o = cJSON_CreateObject();
@@ -120,12 +129,34 @@ int cmd_info(int argc, char **argv)
     }
     cJSON_AddNumberToObject(o, "homology_generators", hb.nloops);
     cJSON_AddStringToObject(o, "atlas", have_forms ? "holomorphic" : "none");
-    if (have_forms) add_conformal(o, m, &h);
+    if (have_forms) add_conformal(o, m, hp);
+    cJSON_AddNumberToObject(o, "degree", si.degree);
+    cJSON_AddNumberToObject(o, "control_points", si.control_points);
+    cJSON_AddNumberToObject(o, "patches", si.patches);
+    cJSON_AddNumberToObject(o, "fill_patches", si.fill_patches);
+    if (have_forms) {
+        cJSON *kn = cJSON_AddObjectToObject(o, "knots");
+        cJSON_AddNumberToObject(kn, "min_margin", si.knot_min_margin);
+        cJSON_AddNumberToObject(kn, "violations", si.knot_violations);
+        cJSON_AddNumberToObject(kn, "fraction", si.knot_fraction);
+        cJSON_AddNumberToObject(o, "max_patch_size", si.max_patch_size);
+        cJSON_AddNumberToObject(o, "core_area_fraction", si.core_area_fraction);
+        cJSON_AddNumberToObject(o, "charts", si.charts);
+        cJSON_AddNumberToObject(o, "memory_bytes", si.memory_bytes);
+        cJSON_AddNumberToObject(o, "memory_bytes_per_patch", si.patches ? si.memory_bytes / si.patches : 0);
+        cJSON_AddNumberToObject(o, "workspace_bytes_per_thread", si.workspace_bytes);
+    }
     cJSON *tm = cJSON_AddObjectToObject(o, "timings");
     cJSON_AddNumberToObject(tm, "read", t_read);
     cJSON_AddNumberToObject(tm, "validate", t_build);
     cJSON_AddNumberToObject(tm, "homology", t_homology);
-    if (have_forms) cJSON_AddNumberToObject(tm, "conformal", t_forms);
+    if (have_forms) {
+        cJSON_AddNumberToObject(tm, "conformal", si.seconds_conformal);
+        cJSON_AddNumberToObject(tm, "atlas", si.seconds_atlas);
+        cJSON_AddNumberToObject(tm, "knots", si.seconds_knots);
+        cJSON_AddNumberToObject(tm, "control_net", si.seconds_control_net);
+        cJSON_AddNumberToObject(tm, "patches", si.seconds_patches);
+    }
 
     if (json) {
         char *s = cJSON_Print(o);
@@ -143,12 +174,18 @@ int cmd_info(int argc, char **argv)
             printf("atlas: holomorphic  singular points: %d (order sum %d)  flipped faces: %d\n",
                    cJSON_GetArraySize(sp), cJSON_GetObjectItem(o, "singular_order_sum")->valueint,
                    cJSON_GetObjectItem(o, "flipped_faces")->valueint);
+            printf("spline: degree %d  control points %d  patches %d of %d faces  fill patches %d\n"
+                   "knots: min margin %.3g  violations %d  fraction %g;  core (fast path) %.1f %% of the area, "
+                   "memory %.1f KB per patch\n",
+                   si.degree, si.control_points, si.patches, tot.faces, si.fill_patches, si.knot_min_margin,
+                   si.knot_violations, si.knot_fraction, 100 * si.core_area_fraction,
+                   si.patches ? si.memory_bytes / 1e3 / si.patches : 0.0);
         } else {
             printf("atlas: none (holomorphic atlas needs a closed surface of genus >= 1)\n");
         }
     }
     cJSON_Delete(o);
-    if (have_forms) osdm_holomorphic_free(&h);
+    osdm_spline_destroy(sp);
     osdm_homology_free(&hb);
     osdm_mesh_destroy(m);
     return 0;

@@ -3,7 +3,7 @@
 # Idempotent: quiet and fast when everything is already present.
 set -e
 PKGS="cmake make gcc g++ pkg-config libsuitesparse-dev libosd-dev libembree-dev \
-libopenmesh-dev libcmocka-dev libpng-dev libcjson-dev locales"
+libopenmesh-dev libcmocka-dev libpng-dev libcjson-dev locales clang libclang-rt-14-dev libomp-14-dev"
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -11,10 +11,17 @@
  * may not be, until singular regions are filled). Evaluating a point of a
  * non-evaluable face gives NaN outputs for that point and the call returns
  * OSDM_ERR_NOT_EVALUABLE naming the first such face, after all other points are done.
+ * Faces of components the atlas does not cover (genus 0, open surfaces: the
+ * cone-metric atlas comes later) are not evaluable either.
+ *
+ * (u, v) outside the triangle (a few ulps, or a little more) are evaluated in
+ * the same face's development of its neighbourhood: meaningful near the face,
+ * not far from it.
  *
  * Thread safety: a spline is immutable after creation. Concurrent calls are safe;
  * calls that need scratch memory take an osdm_spline_workspace (one per thread),
- * or allocate their own when given NULL.
+ * or, given NULL, borrow one from a small pool inside the spline that keeps scratch
+ * warm between calls (guarded by atomic flags; osdm_spline_evaluate uses it too).
  */
 #ifndef OSDM_SPLINE_H
 #define OSDM_SPLINE_H
@@ -42,6 +49,8 @@ typedef struct osdm_spline_options {
     const double *holomorphic_coefficients; /* optional explicit choice of form (see forms.h) */
     int num_holomorphic_coefficients;
     int threads;                  /* construction threads; 0 = all available */
+    int chart_faces;              /* faces per shared development (memory / speed trade-off, see
+                                     core/patch.h); 0 = default, 1 = one development per face */
 } osdm_spline_options;
 
 void osdm_spline_options_default(osdm_spline_options *opt);
@@ -72,6 +81,9 @@ osdm_status osdm_spline_control_values(const osdm_spline *s, const double *base,
 int osdm_spline_patch_vertices(const osdm_spline *s, int face, const int **cvs);
 /* Largest patch size over all faces (for sizing weight arrays). */
 int osdm_spline_max_patch_size(const osdm_spline *s);
+/* 1 if (u, v) of the face is evaluated by the core fast path (one Bezier
+ * triangle, no knot line nearby), 0 otherwise (full DMS recurrence, or not evaluable). */
+int osdm_spline_fast_path(const osdm_spline *s, int face, double u, double v);
 
 osdm_status osdm_spline_workspace_create(const osdm_spline *s, osdm_spline_workspace **out, osdm_error *err);
 void osdm_spline_workspace_destroy(osdm_spline_workspace *ws);
@@ -112,10 +124,15 @@ typedef struct osdm_spline_info {
     int fill_patches;
     int max_patch_size;
     double knot_min_margin;       /* min area(Delta^I_beta) / area(I) */
-    int knot_violations;
-    double core_area_fraction;    /* share of the domain area evaluated by the Bezier fast path */
-    double memory_bytes;          /* everything evaluation needs */
-    double seconds_conformal, seconds_atlas, seconds_knots, seconds_control_net, seconds_patches;
+    int knot_violations;          /* margins <= 1e-3 */
+    double knot_fraction;         /* the knot radius fraction used */
+    double core_area_fraction;    /* share of the patches' area evaluated by the Bezier fast path */
+    int charts;                   /* shared developments (DMS domains) */
+    double memory_bytes;          /* everything evaluation needs (control net, patches, DMS graphs) */
+    double memory_bytes_graph;    /* of which the compiled DMS graphs */
+    double workspace_bytes;       /* evaluation scratch of one thread that has touched every face */
+    double seconds_homology, seconds_conformal, seconds_atlas, seconds_knots, seconds_control_net,
+        seconds_patches;
 } osdm_spline_info;
 
 void osdm_spline_get_info(const osdm_spline *s, osdm_spline_info *info);

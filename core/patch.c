@@ -1,0 +1,1033 @@
+/* patch.c: the patch table: evaluability, charts (shared developments compiled
+ * into DMS domains), per-face patches with their control points, the exact
+ * core Bezier stencils, and the evaluation of one point (see patch.h). */
+#include "patch.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "error.h"
+
+#define PT_MAXC OSDM_PATCH_MAX_COEF
+#define PT_MAXK (OSDM_DMS_MAX_DEGREE + 1)
+
+struct osdm_patch_ws {
+    const osdm_patch_table *t;
+    osdm_dms_workspace **dws; /* ncharts, made on first use */
+    double *vals;             /* max_ring * ncoef * 6 */
+};
+
+const char *osdm_patch_reason_text(int reason)
+{
+    switch (reason) {
+    case OSDM_PATCH_OK: return "evaluable";
+    case OSDM_PATCH_NOT_COVERED: return "its component has no atlas yet (genus 0 or open: the cone metric comes later)";
+    case OSDM_PATCH_SINGULAR_CORNER: return "a corner is a singular point of the atlas";
+    case OSDM_PATCH_FLIPPED_RING: return "a neighbouring face has a flipped chart (a zero of the form inside it)";
+    case OSDM_PATCH_INVALID_KNOTS: return "a neighbouring face has degenerate knot triangles";
+    case OSDM_PATCH_RING_LIMIT: return "too many faces around it";
+    case OSDM_PATCH_DEVELOPMENT: return "its neighbourhood does not develop into the plane";
+    }
+    return "unknown reason";
+}
+
+/* ------------------------------------------------------------------ small helpers */
+
+static double cross_at(const double a[2], const double b[2], const double c[2])
+{
+    /* (a - c) x (b - c) */
+    return (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
+}
+
+/* Barycentric coordinates of x in (p0, p1, p2), from cross products of differences to x. */
+static void bary(const double *p0, const double *p1, const double *p2, const double x[2], double l[3])
+{
+    double a0 = cross_at(p1, p2, x), a1 = cross_at(p2, p0, x), a2 = cross_at(p0, p1, x);
+    double s = a0 + a1 + a2;
+    l[0] = a0 / s;
+    l[1] = a1 / s;
+    l[2] = a2 / s;
+}
+
+static double frame_area2(const double *c)
+{
+    return (c[2] - c[0]) * (c[5] - c[1]) - (c[3] - c[1]) * (c[4] - c[0]);
+}
+
+static int num_threads(int requested)
+{
+#ifdef _OPENMP
+    return requested > 0 ? requested : omp_get_max_threads();
+#else
+    (void)requested;
+    return 1;
+#endif
+}
+
+static double factorial(int k)
+{
+    double f = 1;
+    for (int i = 2; i <= k; ++i) f *= i;
+    return f;
+}
+
+/* ------------------------------------------------------------------ Bernstein tables */
+
+static void init_bernstein_tables(osdm_patch_table *t)
+{
+    const int n = t->degree;
+    for (int li = 0; li < 3; ++li) {
+        int L = n - li;
+        if (L < 0) continue;
+        int nc = osdm_dms_num_coefs(L);
+        for (int i = 0; i < nc; ++i) {
+            int b[3];
+            osdm_dms_beta_from_index(L, i, b);
+            memcpy(t->lvl_exp[li][i], b, sizeof b);
+            t->multi[li][i] = factorial(L) / (factorial(b[0]) * factorial(b[1]) * factorial(b[2]));
+        }
+    }
+    static const int pair[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+    for (int g = 0; g < t->ncoef; ++g) {
+        int b[3];
+        osdm_dms_beta_from_index(n, g, b);
+        for (int i = 0; i < 3; ++i) {
+            int d[3] = {b[0], b[1], b[2]};
+            d[i]--;
+            t->dn1[g][i] = (short)(n >= 1 && d[i] >= 0 ? osdm_dms_beta_index(n - 1, d) : -1);
+        }
+        for (int pr = 0; pr < 6; ++pr) {
+            int d[3] = {b[0], b[1], b[2]};
+            d[pair[pr][0]]--;
+            d[pair[pr][1]]--;
+            t->dn2[g][pr] = (short)(n >= 2 && d[0] >= 0 && d[1] >= 0 && d[2] >= 0 ? osdm_dms_beta_index(n - 2, d) : -1);
+        }
+    }
+}
+
+/* Bernstein weights of degree n at (u, v): B[d * ncoef + gamma], d = 0..5 (P, Du, Dv, Duu, Duv, Dvv). */
+static void bernstein_eval(const osdm_patch_table *t, double u, double v, int nderiv, double *B)
+{
+    const int n = t->degree, nc = t->ncoef;
+    const double l[3] = {1.0 - u - v, u, v};
+    double pw[3][PT_MAXK];
+    for (int i = 0; i < 3; ++i) {
+        pw[i][0] = 1.0;
+        for (int e = 1; e <= n; ++e) pw[i][e] = pw[i][e - 1] * l[i];
+    }
+    double lv[3][PT_MAXC];
+    int levels = nderiv + 1 < 3 ? nderiv + 1 : 3;
+    for (int li = 0; li < levels; ++li) {
+        int L = n - li;
+        if (L < 0) break;
+        int ncl = osdm_dms_num_coefs(L);
+        for (int i = 0; i < ncl; ++i) {
+            const int *e = t->lvl_exp[li][i];
+            lv[li][i] = t->multi[li][i] * pw[0][e[0]] * pw[1][e[1]] * pw[2][e[2]];
+        }
+    }
+    for (int g = 0; g < nc; ++g) B[g] = lv[0][g];
+    if (nderiv >= 1) {
+        for (int g = 0; g < nc; ++g) {
+            const short *d = t->dn1[g];
+            double b0 = d[0] >= 0 ? lv[1][d[0]] : 0, b1 = d[1] >= 0 ? lv[1][d[1]] : 0, b2 = d[2] >= 0 ? lv[1][d[2]] : 0;
+            B[nc + g] = n * (b1 - b0);
+            B[2 * nc + g] = n * (b2 - b0);
+        }
+    } else {
+        memset(B + nc, 0, sizeof(double) * 2 * (size_t)nc);
+    }
+    if (nderiv >= 2 && n >= 2) {
+        const double f = (double)n * (n - 1);
+        for (int g = 0; g < nc; ++g) {
+            const short *d = t->dn2[g];
+            double c[6];
+            for (int k = 0; k < 6; ++k) c[k] = d[k] >= 0 ? lv[2][d[k]] : 0;
+            /* pairs: 00 01 02 11 12 22 */
+            B[3 * nc + g] = f * (c[3] - 2 * c[1] + c[0]);
+            B[4 * nc + g] = f * (c[4] - c[1] - c[2] + c[0]);
+            B[5 * nc + g] = f * (c[5] - 2 * c[2] + c[0]);
+        }
+    } else {
+        memset(B + 3 * nc, 0, sizeof(double) * 3 * (size_t)nc);
+    }
+}
+
+/* ------------------------------------------------------------------ knots of faces */
+
+/* 1 if every Delta^J_beta, |beta| <= n, of face t has positive area (I's orientation). */
+static int face_knots_valid(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k, int t)
+{
+    const int n = k->degree;
+    const osdm_rigid2 id = osdm_rigid2_identity();
+    double cl[3][2 * PT_MAXK];
+    for (int c = 0; c < 3; ++c) osdm_knots_of_vertex(m, a, k, 3 * t + c, &id, cl[c]);
+    for (int b0 = 0; b0 <= n; ++b0)
+        for (int b1 = 0; b0 + b1 <= n; ++b1)
+            for (int b2 = 0; b0 + b1 + b2 <= n; ++b2) {
+                const double *p = cl[0] + 2 * b0, *q = cl[1] + 2 * b1, *r = cl[2] + 2 * b2;
+                double ar = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]);
+                if (!(ar > 0)) return 0;
+            }
+    return 1;
+}
+
+/* ------------------------------------------------------------------ evaluability */
+
+static unsigned char face_reason(const osdm_mesh *m, const osdm_atlas *a, const unsigned char *knots_ok, int t,
+                                 int *nring_out)
+{
+    *nring_out = 0;
+    if (!a->in_domain[t]) return OSDM_PATCH_NOT_COVERED;
+    for (int c = 0; c < 3; ++c)
+        if (a->vertex_order[m->tri[3 * t + c]] != 0) return OSDM_PATCH_SINGULAR_CORNER;
+    int ring[OSDM_PATCH_MAX_RING];
+    int nr = osdm_atlas_face_ring(m, t, ring, OSDM_PATCH_MAX_RING);
+    if (nr > OSDM_PATCH_MAX_RING) return OSDM_PATCH_RING_LIMIT;
+    for (int i = 0; i < nr; ++i) {
+        int f = ring[i];
+        if (!a->in_domain[f]) return OSDM_PATCH_NOT_COVERED;
+        if (!(frame_area2(a->corner + 6 * f) > 0)) return OSDM_PATCH_FLIPPED_RING;
+        if (!knots_ok[f]) return OSDM_PATCH_INVALID_KNOTS;
+    }
+    osdm_rigid2 maps[OSDM_PATCH_MAX_RING];
+    if (osdm_atlas_develop(m, a, t, ring, nr, maps, NULL) != OSDM_OK) return OSDM_PATCH_DEVELOPMENT;
+    /* every vertex at one place */
+    int vid[3 * OSDM_PATCH_MAX_RING], nvid = 0;
+    double vpos[6 * OSDM_PATCH_MAX_RING];
+    for (int i = 0; i < nr; ++i) {
+        const double *c = a->corner + 6 * ring[i];
+        double emin = INFINITY;
+        for (int k = 0; k < 3; ++k) emin = fmin(emin, hypot(c[2 * ((k + 1) % 3)] - c[2 * k], c[2 * ((k + 1) % 3) + 1] - c[2 * k + 1]));
+        for (int k = 0; k < 3; ++k) {
+            int v = m->tri[3 * ring[i] + k], j;
+            double p[2];
+            osdm_rigid2_apply(&maps[i], c + 2 * k, p);
+            for (j = 0; j < nvid; ++j)
+                if (vid[j] == v) break;
+            if (j == nvid) {
+                vid[nvid] = v;
+                vpos[2 * nvid] = p[0];
+                vpos[2 * nvid + 1] = p[1];
+                ++nvid;
+            } else if (hypot(p[0] - vpos[2 * j], p[1] - vpos[2 * j + 1]) > 1e-6 * emin) {
+                return OSDM_PATCH_DEVELOPMENT;
+            }
+        }
+    }
+    *nring_out = nr;
+    return OSDM_PATCH_OK;
+}
+
+/* ------------------------------------------------------------------ charts */
+
+typedef struct chart_layout {
+    int nfaces, nverts;
+    int *faces;    /* mesh faces, BFS order */
+    int *tri;      /* 3 nfaces local vertex ids */
+    double *verts; /* 2 nverts */
+    double *knots; /* 2 n nverts */
+} chart_layout;
+
+static void layout_free(chart_layout *L)
+{
+    free(L->faces);
+    free(L->tri);
+    free(L->verts);
+    free(L->knots);
+    memset(L, 0, sizeof *L);
+}
+
+typedef struct layout_scratch {
+    int *local;      /* nf, -1 */
+    int *vloc;       /* nv, -1 */
+    int *dfaces;     /* growing list of domain faces */
+    int dcap;
+    int *order;      /* BFS order */
+    osdm_rigid2 *map;/* per domain face (indexed by local id) */
+    int *vlist;      /* vertices touched */
+    int vcap;
+    double *vpos;
+    int *vface;      /* per local vertex: half-edge for its knots */
+    int *vmapi;      /* per local vertex: local face whose map carries its knots */
+} layout_scratch;
+
+static int grow_int(int **p, int *cap, int need)
+{
+    if (need <= *cap) return 0;
+    int nc = *cap ? *cap : 256;
+    while (nc < need) nc *= 2;
+    int *q = realloc(*p, sizeof(int) * (size_t)nc);
+    if (!q) return -1;
+    *p = q;
+    *cap = nc;
+    return 0;
+}
+
+/* Develops the faces of `list` and their rings into the frame of list[0].
+ * Returns 1 on success (layout filled), 0 when the development is not
+ * consistent or not connected, -1 when out of memory. */
+static int try_layout(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k, const int *list, int len,
+                      layout_scratch *S, chart_layout *out)
+{
+    const int n = k->degree;
+    int nd = 0, ok = 1, oom = 0;
+    int ring[OSDM_PATCH_MAX_RING];
+    for (int i = 0; i < len && !oom; ++i) {
+        int nr = osdm_atlas_face_ring(m, list[i], ring, OSDM_PATCH_MAX_RING);
+        if (nr > OSDM_PATCH_MAX_RING) nr = OSDM_PATCH_MAX_RING; /* cannot happen for evaluable faces */
+        for (int j = 0; j < nr; ++j) {
+            int f = ring[j];
+            if (S->local[f] >= 0) continue;
+            if (grow_int(&S->dfaces, &S->dcap, nd + 1)) {
+                oom = 1;
+                break;
+            }
+            S->local[f] = nd;
+            S->dfaces[nd++] = f;
+        }
+    }
+    osdm_rigid2 *map = NULL;
+    int *order = NULL, *seen = NULL, nvt = 0;
+    if (!oom) {
+        map = malloc(sizeof *map * (size_t)nd);
+        order = malloc(sizeof *order * (size_t)nd);
+        seen = calloc((size_t)nd, sizeof *seen);
+        if (!map || !order || !seen) oom = 1;
+    }
+    int head = 0, tail = 0;
+    if (!oom) {
+        int r = S->local[list[0]];
+        /* The chart frame is the seed's frame moved so that the seed's centroid is the origin:
+         * coordinates stay small, and no vertex (knot) sits exactly at the origin (where the DMS
+         * hull test's relative slack vanishes). */
+        const double *c0 = a->corner + 6 * list[0];
+        osdm_rigid2 centre = {1, 0, -(c0[0] + c0[2] + c0[4]) / 3, -(c0[1] + c0[3] + c0[5]) / 3};
+        map[r] = centre;
+        seen[r] = 1;
+        order[tail++] = r;
+        while (head < tail) {
+            int li = order[head++], f = S->dfaces[li];
+            for (int c = 0; c < 3; ++c) {
+                int h = 3 * f + c, g = m->twin[h];
+                if (g < 0) continue;
+                int lj = S->local[g / 3];
+                if (lj < 0 || seen[lj]) continue;
+                map[lj] = osdm_rigid2_compose(&map[li], &a->to_face[h]);
+                seen[lj] = 1;
+                order[tail++] = lj;
+            }
+        }
+        if (tail != nd) ok = 0;
+    }
+    /* vertex positions */
+    int *vh = NULL, *vmi = NULL;
+    double *vp = NULL;
+    int *vl = NULL;
+    if (!oom && ok) {
+        vh = malloc(sizeof *vh * 3 * (size_t)nd);
+        vmi = malloc(sizeof *vmi * 3 * (size_t)nd);
+        vp = malloc(sizeof *vp * 6 * (size_t)nd);
+        vl = malloc(sizeof *vl * 3 * (size_t)nd);
+        if (!vh || !vmi || !vp || !vl) oom = 1;
+    }
+    if (!oom && ok) {
+        for (int oi = 0; oi < nd && ok; ++oi) {
+            int li = order[oi], f = S->dfaces[li];
+            const double *c = a->corner + 6 * f;
+            double emin = INFINITY;
+            for (int q = 0; q < 3; ++q)
+                emin = fmin(emin, hypot(c[2 * ((q + 1) % 3)] - c[2 * q], c[2 * ((q + 1) % 3) + 1] - c[2 * q + 1]));
+            for (int q = 0; q < 3; ++q) {
+                int v = m->tri[3 * f + q];
+                double p[2];
+                osdm_rigid2_apply(&map[li], c + 2 * q, p);
+                int lv = S->vloc[v];
+                if (lv < 0) {
+                    lv = nvt++;
+                    S->vloc[v] = lv;
+                    vl[lv] = v;
+                    vp[2 * lv] = p[0];
+                    vp[2 * lv + 1] = p[1];
+                    vh[lv] = 3 * f + q;
+                    vmi[lv] = li;
+                } else if (hypot(p[0] - vp[2 * lv], p[1] - vp[2 * lv + 1]) > 1e-6 * emin) {
+                    ok = 0;
+                    break;
+                }
+            }
+        }
+    }
+    if (!oom && ok) {
+        memset(out, 0, sizeof *out);
+        out->nfaces = nd;
+        out->nverts = nvt;
+        out->faces = malloc(sizeof(int) * (size_t)nd);
+        out->tri = malloc(sizeof(int) * 3 * (size_t)nd);
+        out->verts = malloc(sizeof(double) * 2 * (size_t)nvt);
+        out->knots = malloc(sizeof(double) * 2 * (size_t)n * (size_t)nvt + 1);
+        if (!out->faces || !out->tri || !out->verts || !out->knots) {
+            layout_free(out);
+            oom = 1;
+        } else {
+            for (int oi = 0; oi < nd; ++oi) {
+                int f = S->dfaces[order[oi]];
+                out->faces[oi] = f;
+                for (int q = 0; q < 3; ++q) out->tri[3 * oi + q] = S->vloc[m->tri[3 * f + q]];
+            }
+            double cl[2 * PT_MAXK];
+            for (int lv = 0; lv < nvt; ++lv) {
+                osdm_knots_of_vertex(m, a, k, vh[lv], &map[vmi[lv]], cl);
+                out->verts[2 * lv] = cl[0];
+                out->verts[2 * lv + 1] = cl[1];
+                memcpy(out->knots + 2 * (size_t)n * lv, cl + 2, sizeof(double) * 2 * (size_t)n);
+            }
+        }
+    }
+    /* reset the marks */
+    for (int i = 0; i < nd; ++i) S->local[S->dfaces[i]] = -1;
+    if (vl)
+        for (int i = 0; i < nvt; ++i) S->vloc[vl[i]] = -1;
+    free(map);
+    free(order);
+    free(seen);
+    free(vh);
+    free(vmi);
+    free(vp);
+    free(vl);
+    if (oom) return -1;
+    return ok;
+}
+
+/* ------------------------------------------------------------------ table */
+
+void osdm_patch_table_free(osdm_patch_table *t)
+{
+    if (!t) return;
+    if (t->chart)
+        for (int c = 0; c < t->ncharts; ++c) {
+            free(t->chart[c].faces);
+            free(t->chart[c].cp);
+            osdm_dms_domain_destroy(t->chart[c].dom);
+        }
+    free(t->chart);
+    free(t->patch_of_face);
+    free(t->reason);
+    free(t->patch);
+    free(t->ring);
+    free(t->cvmap);
+    free(t->cv);
+    free(t->bezier);
+    memset(t, 0, sizeof *t);
+}
+
+typedef struct face_pair {
+    int face, local;
+} face_pair;
+
+static int cmp_pair(const void *x, const void *y)
+{
+    const face_pair *a = x, *b = y;
+    return (a->face > b->face) - (a->face < b->face);
+}
+
+static int find_local(const face_pair *sorted, int n, int face)
+{
+    int lo = 0, hi = n - 1;
+    while (lo <= hi) {
+        int mid = (lo + hi) / 2;
+        if (sorted[mid].face == face) return sorted[mid].local;
+        if (sorted[mid].face < face) lo = mid + 1;
+        else hi = mid - 1;
+    }
+    return -1;
+}
+
+/* Inverts the nc x nc matrix a (row-major) into inv by Gauss-Jordan with partial pivoting; -1 if singular. */
+static int invert(double *a, double *inv, int nc)
+{
+    for (int i = 0; i < nc; ++i)
+        for (int j = 0; j < nc; ++j) inv[i * nc + j] = i == j;
+    for (int c = 0; c < nc; ++c) {
+        int p = c;
+        for (int r = c + 1; r < nc; ++r)
+            if (fabs(a[r * nc + c]) > fabs(a[p * nc + c])) p = r;
+        if (!(fabs(a[p * nc + c]) > 1e-300)) return -1;
+        if (p != c)
+            for (int j = 0; j < nc; ++j) {
+                double s = a[c * nc + j];
+                a[c * nc + j] = a[p * nc + j];
+                a[p * nc + j] = s;
+                s = inv[c * nc + j];
+                inv[c * nc + j] = inv[p * nc + j];
+                inv[p * nc + j] = s;
+            }
+        double d = 1.0 / a[c * nc + c];
+        for (int j = 0; j < nc; ++j) {
+            a[c * nc + j] *= d;
+            inv[c * nc + j] *= d;
+        }
+        for (int r = 0; r < nc; ++r) {
+            if (r == c) continue;
+            double f = a[r * nc + c];
+            if (f == 0) continue;
+            for (int j = 0; j < nc; ++j) {
+                a[r * nc + j] -= f * a[c * nc + j];
+                inv[r * nc + j] -= f * inv[c * nc + j];
+            }
+        }
+    }
+    return 0;
+}
+
+/* The core stencil S = M^-1 of a patch, M[beta][gamma] = blossom of B_gamma at X^I_beta
+ * (barycentric coordinates in I's triangle q). Returns -1 when M is singular. */
+static int core_stencil(const osdm_patch_table *t, const osdm_dms_domain *dom, int lface, const double q[6],
+                        double *S)
+{
+    const int n = t->degree, nc = t->ncoef;
+    double M[PT_MAXC * PT_MAXC];
+    for (int b = 0; b < nc; ++b) {
+        double pos[2 * OSDM_DMS_MAX_DEGREE];
+        osdm_dms_control_knots(dom, lface, b, NULL, pos, NULL);
+        double cur[PT_MAXC], nxt[PT_MAXC];
+        cur[0] = 1.0;
+        for (int kk = 1; kk <= n; ++kk) {
+            double l[3];
+            bary(q, q + 2, q + 4, pos + 2 * (kk - 1), l);
+            int ncl = osdm_dms_num_coefs(kk);
+            for (int g = 0; g < ncl; ++g) {
+                int e[3];
+                osdm_dms_beta_from_index(kk, g, e);
+                double s = 0;
+                for (int i = 0; i < 3; ++i) {
+                    if (e[i] == 0) continue;
+                    int d[3] = {e[0], e[1], e[2]};
+                    d[i]--;
+                    s += l[i] * cur[osdm_dms_beta_index(kk - 1, d)];
+                }
+                nxt[g] = s;
+            }
+            memcpy(cur, nxt, sizeof(double) * (size_t)ncl);
+        }
+        for (int g = 0; g < nc; ++g) M[b * nc + g] = cur[g];
+    }
+    /* S = M^-1: Bezier point gamma = sum_beta S[gamma][beta] c_beta */
+    return invert(M, S, nc);
+}
+
+osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                    const osdm_controlnet *cn, const osdm_patch_options *opt,
+                                    osdm_patch_table *out, osdm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    const int n = k->degree, nc = osdm_dms_num_coefs(n), nf = m->nf;
+    const int K = opt && opt->chart_faces > 0 ? opt->chart_faces : OSDM_PATCH_DEFAULT_CHART_FACES;
+    const int nt = num_threads(opt ? opt->threads : 0);
+    (void)nt;
+    out->degree = n;
+    out->ncoef = nc;
+    out->nf = nf;
+    init_bernstein_tables(out);
+    osdm_status st = OSDM_OK;
+    unsigned char *knots_ok = malloc((size_t)nf + 1);
+    int *nring = malloc(sizeof(int) * (size_t)(nf + 1));
+    out->patch_of_face = malloc(sizeof(int) * (size_t)(nf + 1));
+    out->reason = malloc((size_t)nf + 1);
+    int *assigned = malloc(sizeof(int) * (size_t)(nf + 1));
+    int *bfs = malloc(sizeof(int) * (size_t)(K + 1));
+    layout_scratch S;
+    memset(&S, 0, sizeof S);
+    S.local = malloc(sizeof(int) * (size_t)(nf + 1));
+    S.vloc = malloc(sizeof(int) * (size_t)(m->nv + 1));
+    chart_layout *layouts = NULL;
+    int nlayouts = 0, layout_cap = 0;
+    if (!knots_ok || !nring || !out->patch_of_face || !out->reason || !assigned || !bfs || !S.local ||
+        !S.vloc) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (int t = 0; t < nf; ++t) S.local[t] = -1;
+    for (int v = 0; v < m->nv; ++v) S.vloc[v] = -1;
+
+    /* 1. knot validity per face, evaluability */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 64) num_threads(nt)
+#endif
+    for (int t = 0; t < nf; ++t) knots_ok[t] = a->in_domain[t] ? (unsigned char)face_knots_valid(m, a, k, t) : 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 64) num_threads(nt)
+#endif
+    for (int t = 0; t < nf; ++t) out->reason[t] = face_reason(m, a, knots_ok, t, &nring[t]);
+
+    /* 2. charts: BFS-grown balls of evaluable faces, halved until their development is consistent */
+    for (int t = 0; t < nf; ++t) assigned[t] = out->reason[t] == OSDM_PATCH_OK ? -1 : -3;
+    for (int seed = 0; seed < nf && st == OSDM_OK; ++seed) {
+        if (assigned[seed] != -1) continue;
+        for (int kk = K;;) {
+            int len = 0, head = 0;
+            bfs[len++] = seed;
+            assigned[seed] = -2;
+            while (head < len && len < kk) {
+                int f = bfs[head++];
+                for (int c = 0; c < 3 && len < kk; ++c) {
+                    int g = m->twin[3 * f + c];
+                    if (g < 0 || assigned[g / 3] != -1) continue;
+                    assigned[g / 3] = -2;
+                    bfs[len++] = g / 3;
+                }
+            }
+            chart_layout L;
+            int r = try_layout(m, a, k, bfs, len, &S, &L);
+            if (r < 0) {
+                st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                break;
+            }
+            if (r == 0) {
+                for (int i = 0; i < len; ++i) assigned[bfs[i]] = -1;
+                if (len == 1) {
+                    out->reason[seed] = OSDM_PATCH_DEVELOPMENT;
+                    assigned[seed] = -3;
+                    break;
+                }
+                kk = len / 2;
+                continue;
+            }
+            if (nlayouts == layout_cap) {
+                int ncap = layout_cap ? 2 * layout_cap : 64;
+                chart_layout *nl = realloc(layouts, sizeof *nl * (size_t)ncap);
+                if (!nl) {
+                    layout_free(&L);
+                    st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                    break;
+                }
+                layouts = nl;
+                layout_cap = ncap;
+            }
+            for (int i = 0; i < len; ++i) assigned[bfs[i]] = nlayouts;
+            layouts[nlayouts++] = L;
+            break;
+        }
+    }
+    if (st) goto done;
+
+    /* 3. compile one DMS domain per chart */
+    out->ncharts = nlayouts;
+    out->chart = calloc((size_t)(nlayouts > 0 ? nlayouts : 1), sizeof *out->chart);
+    if (!out->chart) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    {
+        osdm_status cst = OSDM_OK;
+        osdm_error cerr = {OSDM_OK, ""};
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+#endif
+        for (int c = 0; c < nlayouts; ++c) {
+            chart_layout *L = &layouts[c];
+            osdm_chart *ch = &out->chart[c];
+            osdm_error e = {OSDM_OK, ""};
+            osdm_dms_desc d = {n, L->nverts, L->verts, L->nfaces, L->tri, L->knots};
+            osdm_status s = osdm_dms_domain_create(&d, &ch->dom, &e);
+            ch->nfaces = L->nfaces;
+            ch->faces = L->faces;
+            L->faces = NULL;
+            ch->cp = malloc(sizeof(int) * (size_t)L->nfaces * (size_t)nc);
+            if (!s && !ch->cp) s = osdm_fail(&e, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            if (!s)
+                for (int i = 0; i < ch->nfaces; ++i)
+                    for (int b = 0; b < nc; ++b) {
+                        int beta[3];
+                        osdm_dms_beta_from_index(n, b, beta);
+                        ch->cp[i * nc + b] = osdm_controlnet_index(cn, m, ch->faces[i], beta);
+                    }
+            if (s) {
+#ifdef _OPENMP
+#pragma omp critical(osdm_patch_err)
+#endif
+                if (!cst) {
+                    cst = s;
+                    cerr = e;
+                }
+            }
+        }
+        if (cst) {
+            if (err) *err = cerr;
+            st = cst;
+            goto done;
+        }
+    }
+
+    /* 4. patches */
+    int np = 0, ring_total = 0;
+    for (int t = 0; t < nf; ++t) {
+        if (out->reason[t] == OSDM_PATCH_OK && assigned[t] >= 0) {
+            out->patch_of_face[t] = np++;
+            ring_total += nring[t];
+        } else {
+            out->patch_of_face[t] = -1;
+            if (out->reason[t] == OSDM_PATCH_OK) out->reason[t] = OSDM_PATCH_DEVELOPMENT;
+        }
+    }
+    out->npatches = np;
+    out->patch = calloc((size_t)(np > 0 ? np : 1), sizeof *out->patch);
+    out->ring = malloc(sizeof(int) * (size_t)(ring_total + 1));
+    out->cvmap = malloc(sizeof(unsigned short) * (size_t)ring_total * nc + 1);
+    out->cv = malloc(sizeof(int) * (size_t)ring_total * nc + 1);
+    out->bezier = malloc(sizeof(double) * (size_t)np * nc * nc + 1);
+    face_pair **sorted = calloc((size_t)(nlayouts > 0 ? nlayouts : 1), sizeof *sorted);
+    if (!out->patch || !out->ring || !out->cvmap || !out->cv || !out->bezier || !sorted) {
+        free(sorted);
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (int c = 0; c < nlayouts && !st; ++c) {
+        osdm_chart *ch = &out->chart[c];
+        sorted[c] = malloc(sizeof(face_pair) * (size_t)ch->nfaces);
+        if (!sorted[c]) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            break;
+        }
+        for (int i = 0; i < ch->nfaces; ++i) {
+            sorted[c][i].face = ch->faces[i];
+            sorted[c][i].local = i;
+        }
+        qsort(sorted[c], (size_t)ch->nfaces, sizeof(face_pair), cmp_pair);
+    }
+    if (!st) {
+        int off = 0;
+        for (int t = 0; t < nf; ++t) {
+            int p = out->patch_of_face[t];
+            if (p < 0) continue;
+            osdm_patch *P = &out->patch[p];
+            P->face = t;
+            P->chart = assigned[t];
+            P->nring = nring[t];
+            P->ring_off = off;
+            P->cv_off = off * nc;
+            off += nring[t];
+        }
+        osdm_status pst = OSDM_OK;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 32) num_threads(nt)
+#endif
+        for (int p = 0; p < np; ++p) {
+            osdm_patch *P = &out->patch[p];
+            const osdm_chart *ch = &out->chart[P->chart];
+            int ring[OSDM_PATCH_MAX_RING];
+            osdm_atlas_face_ring(m, P->face, ring, OSDM_PATCH_MAX_RING);
+            int *rl = out->ring + P->ring_off;
+            int bad = 0;
+            for (int j = 0; j < P->nring; ++j) {
+                rl[j] = find_local(sorted[P->chart], ch->nfaces, ring[j]);
+                if (rl[j] < 0) bad = 1;
+            }
+            if (bad) {
+#ifdef _OPENMP
+#pragma omp critical(osdm_patch_err)
+#endif
+                pst = OSDM_ERR_NUMERICAL;
+                continue;
+            }
+            /* control points: unique cps of (ring face, beta) in ring order */
+            int *cv = out->cv + P->cv_off, ncv = 0;
+            unsigned short *map = out->cvmap + (size_t)P->ring_off * nc;
+            for (int j = 0; j < P->nring; ++j)
+                for (int b = 0; b < nc; ++b) {
+                    int cp = ch->cp[rl[j] * nc + b], i;
+                    for (i = 0; i < ncv; ++i)
+                        if (cv[i] == cp) break;
+                    if (i == ncv) cv[ncv++] = cp;
+                    map[j * nc + b] = (unsigned short)i;
+                }
+            P->ncv = ncv;
+            /* geometry */
+            int lv[3];
+            osdm_dms_face_verts(ch->dom, rl[0], lv);
+            for (int c = 0; c < 3; ++c) osdm_dms_knot(ch->dom, lv[c], 0, P->q + 2 * c);
+            P->e[0] = P->q[2] - P->q[0];
+            P->e[1] = P->q[3] - P->q[1];
+            P->e[2] = P->q[4] - P->q[0];
+            P->e[3] = P->q[5] - P->q[1];
+            /* the largest cloud radius of the ring's vertices, measured on the knots themselves */
+            double rho = 0;
+            for (int j = 0; j < P->nring; ++j) {
+                int fv[3];
+                osdm_dms_face_verts(ch->dom, rl[j], fv);
+                for (int c = 0; c < 3; ++c) {
+                    double o[2], t0[2];
+                    osdm_dms_knot(ch->dom, fv[c], 0, t0);
+                    for (int q = 1; q <= n; ++q) {
+                        osdm_dms_knot(ch->dom, fv[c], q, o);
+                        rho = fmax(rho, hypot(o[0] - t0[0], o[1] - t0[1]));
+                    }
+                }
+            }
+            P->rho = rho;
+            double A2 = frame_area2(P->q), len[3], per = 0, lmax = 0;
+            for (int c = 0; c < 3; ++c) {
+                const double *x = P->q + 2 * ((c + 1) % 3), *y = P->q + 2 * ((c + 2) % 3);
+                len[c] = hypot(y[0] - x[0], y[1] - x[1]); /* edge opposite corner c */
+                per += len[c];
+                lmax = fmax(lmax, len[c]);
+            }
+            double thr = rho * (1 + 1e-7) + 1e-12 * lmax, rin = A2 / per;
+            P->core_ratio = 1 - thr / rin;
+            P->bez_off = -1;
+            for (int c = 0; c < 3; ++c) P->core_lo[c] = 2; /* never */
+            if (P->core_ratio > 0.02 &&
+                core_stencil(out, ch->dom, rl[0], P->q, out->bezier + (size_t)p * nc * nc) == 0) {
+                P->bez_off = p * nc * nc;
+                for (int c = 0; c < 3; ++c) P->core_lo[c] = thr / (A2 / len[c]); /* height onto edge c = A2 / len */
+            } else {
+                P->core_ratio = 0;
+            }
+        }
+        if (pst) {
+            st = osdm_fail(err, pst, "patch table: a ring face is missing from its chart");
+        }
+    }
+    for (int c = 0; c < nlayouts; ++c) free(sorted[c]);
+    free(sorted);
+    if (st) goto done;
+    /* compact the control point lists */
+    {
+        int w = 0;
+        for (int p = 0; p < np; ++p) {
+            osdm_patch *P = &out->patch[p];
+            memmove(out->cv + w, out->cv + P->cv_off, sizeof(int) * (size_t)P->ncv);
+            P->cv_off = w;
+            w += P->ncv;
+        }
+        int *ncv = realloc(out->cv, sizeof(int) * (size_t)(w + 1));
+        if (ncv) out->cv = ncv;
+    }
+    /* figures */
+    out->max_ring = 0;
+    out->max_cv = 0;
+    for (int p = 0; p < np; ++p) {
+        const osdm_patch *P = &out->patch[p];
+        if (P->nring > out->max_ring) out->max_ring = P->nring;
+        if (P->ncv > out->max_cv) out->max_cv = P->ncv;
+        double A = 0.5 * frame_area2(P->q);
+        out->area += A;
+        out->core_area += A * P->core_ratio * P->core_ratio;
+    }
+    out->graph_bytes = 0;
+    out->max_chart_nodes = 0;
+    size_t cbytes = 0;
+    for (int c = 0; c < nlayouts; ++c) {
+        out->graph_bytes += osdm_dms_graph_bytes(out->chart[c].dom);
+        /* osdm_dms_workspace: a stamp and 6 doubles per node */
+        out->workspace_bytes += ((size_t)osdm_dms_num_nodes(out->chart[c].dom) + 1) * (sizeof(uint32_t) + 6 * sizeof(double));
+        cbytes += sizeof(osdm_chart) + sizeof(int) * (size_t)out->chart[c].nfaces * (1 + nc);
+        int nn = osdm_dms_num_nodes(out->chart[c].dom);
+        if (nn > out->max_chart_nodes) out->max_chart_nodes = nn;
+    }
+    {
+        size_t nb = 0;
+        for (int p = 0; p < np; ++p) nb += out->patch[p].bez_off >= 0;
+        out->bytes = out->graph_bytes + cbytes + sizeof(osdm_patch) * (size_t)np +
+                     (size_t)ring_total * (sizeof(int) + sizeof(unsigned short) * nc) +
+                     sizeof(int) * (size_t)(np ? out->patch[np - 1].cv_off + out->patch[np - 1].ncv : 0) +
+                     nb * nc * nc * sizeof(double) + (size_t)nf * (sizeof(int) + 1);
+    }
+done:
+    if (layouts)
+        for (int c = 0; c < nlayouts; ++c) layout_free(&layouts[c]);
+    free(layouts);
+    free(knots_ok);
+    free(nring);
+    free(assigned);
+    free(bfs);
+    free(S.local);
+    free(S.vloc);
+    free(S.dfaces);
+    if (st) osdm_patch_table_free(out);
+    return st;
+}
+
+/* ------------------------------------------------------------------ evaluation */
+
+osdm_status osdm_patch_ws_create(const osdm_patch_table *t, osdm_patch_ws **out, osdm_error *err)
+{
+    osdm_patch_ws *ws = calloc(1, sizeof *ws);
+    if (!ws) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    ws->t = t;
+    ws->dws = calloc((size_t)(t->ncharts > 0 ? t->ncharts : 1), sizeof *ws->dws);
+    ws->vals = malloc(sizeof(double) * 6 * (size_t)(t->max_ring > 0 ? t->max_ring : 1) * t->ncoef);
+    if (!ws->dws || !ws->vals) {
+        osdm_patch_ws_destroy(ws);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    *out = ws;
+    return OSDM_OK;
+}
+
+void osdm_patch_ws_destroy(osdm_patch_ws *ws)
+{
+    if (!ws) return;
+    if (ws->dws)
+        for (int c = 0; c < ws->t->ncharts; ++c) osdm_dms_workspace_destroy(ws->dws[c]);
+    free(ws->dws);
+    free(ws->vals);
+    free(ws);
+}
+
+int osdm_patch_in_core(const osdm_patch_table *t, int p, double u, double v)
+{
+    const osdm_patch *P = &t->patch[p];
+    return 1.0 - u - v > P->core_lo[0] && u > P->core_lo[1] && v > P->core_lo[2];
+}
+
+/* Chart-frame basis values of the ring faces at (u, v) into ws->vals. */
+static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, double u, double v, int nderiv,
+                             osdm_patch_ws *ws, osdm_error *err)
+{
+    const osdm_chart *ch = &t->chart[P->chart];
+    if (!ws->dws[P->chart]) {
+        osdm_status s = osdm_dms_workspace_create(ch->dom, &ws->dws[P->chart], err);
+        if (s) return s;
+    }
+    const double l0 = 1.0 - u - v;
+    const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+    return osdm_dms_eval_faces(ch->dom, P->nring, t->ring + P->ring_off, x, nderiv, ws->vals, ws->dws[P->chart], err);
+}
+
+/* Chart derivatives (x, y) to (u, v), in place on rows 1..5 of a 6-row block with stride `stride`. */
+static void chart_to_uv(const double e[4], int nderiv, double *w, size_t stride, int count)
+{
+    const double ax = e[0], ay = e[1], bx = e[2], by = e[3];
+    for (int i = 0; i < count; ++i) {
+        double *r1 = w + stride, *r2 = w + 2 * stride;
+        if (nderiv >= 1) {
+            double fx = r1[i], fy = r2[i];
+            r1[i] = ax * fx + ay * fy;
+            r2[i] = bx * fx + by * fy;
+        }
+        if (nderiv >= 2) {
+            double *r3 = w + 3 * stride, *r4 = w + 4 * stride, *r5 = w + 5 * stride;
+            double fxx = r3[i], fxy = r4[i], fyy = r5[i];
+            r3[i] = ax * ax * fxx + 2 * ax * ay * fxy + ay * ay * fyy;
+            r4[i] = ax * bx * fxx + (ax * by + ay * bx) * fxy + ay * by * fyy;
+            r5[i] = bx * bx * fxx + 2 * bx * by * fxy + by * by * fyy;
+        }
+    }
+}
+
+osdm_status osdm_patch_eval_basis(const osdm_patch_table *t, int p, double u, double v, int nderiv,
+                                  int force_full, double *w, int *fast, osdm_patch_ws *ws, osdm_error *err)
+{
+    const osdm_patch *P = &t->patch[p];
+    const int nc = t->ncoef, ncv = P->ncv;
+    memset(w, 0, sizeof(double) * 6 * (size_t)ncv);
+    if (!force_full && P->bez_off >= 0 && osdm_patch_in_core(t, p, u, v)) {
+        double B[6 * PT_MAXC];
+        bernstein_eval(t, u, v, nderiv, B);
+        const double *S = t->bezier + P->bez_off;
+        const int rows = nderiv == 0 ? 1 : (nderiv == 1 ? 3 : 6);
+        for (int d = 0; d < rows; ++d) {
+            const double *Bd = B + d * nc;
+            for (int g = 0; g < nc; ++g) {
+                double bg = Bd[g];
+                if (bg == 0) continue;
+                const double *Sg = S + g * nc;
+                for (int b = 0; b < nc; ++b) w[d * ncv + b] += bg * Sg[b];
+            }
+        }
+        if (fast) *fast = 1;
+        return OSDM_OK;
+    }
+    osdm_status s = eval_ring(t, P, u, v, nderiv, ws, err);
+    if (s) return s;
+    const unsigned short *map = t->cvmap + (size_t)P->ring_off * nc;
+    const int rows = nderiv == 0 ? 1 : (nderiv == 1 ? 3 : 6);
+    for (int j = 0; j < P->nring; ++j)
+        for (int b = 0; b < nc; ++b) {
+            const double *val = ws->vals + ((size_t)j * nc + b) * 6;
+            int li = map[j * nc + b];
+            for (int d = 0; d < rows; ++d) w[d * ncv + li] += val[d];
+        }
+    chart_to_uv(P->e, nderiv, w, (size_t)ncv, ncv);
+    if (fast) *fast = 0;
+    return OSDM_OK;
+}
+
+void osdm_patch_bezier_points(const osdm_patch_table *t, int p, const double *control, int ncomp, double *bez)
+{
+    const osdm_patch *P = &t->patch[p];
+    if (P->bez_off < 0) return;
+    const int nc = t->ncoef;
+    const double *S = t->bezier + P->bez_off;
+    const int *cv = t->cv + P->cv_off; /* the face's own control points come first, in beta order */
+    const double *ref = control + (size_t)cv[0] * ncomp;
+    for (int g = 0; g < nc; ++g)
+        for (int c = 0; c < ncomp; ++c) {
+            double s = 0;
+            for (int b = 0; b < nc; ++b) s += S[g * nc + b] * (control[(size_t)cv[b] * ncomp + c] - ref[c]);
+            bez[g * ncomp + c] = s;
+        }
+}
+
+osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
+                            const double *control, int ncomp, const double *bez, double *out, int *fast,
+                            osdm_patch_ws *ws, osdm_error *err)
+{
+    const osdm_patch *P = &t->patch[p];
+    const int nc = t->ncoef;
+    const int rows = nderiv == 0 ? 1 : (nderiv == 1 ? 3 : 6);
+    /* Data relative to the face's first control point: derivative sums cancel over the patch's
+     * size instead of the data's magnitude. */
+    const double *ref = control + (size_t)t->cv[P->cv_off] * ncomp;
+    memset(out, 0, sizeof(double) * 6 * (size_t)ncomp);
+    if (!force_full && P->bez_off >= 0 && osdm_patch_in_core(t, p, u, v)) {
+        double B[6 * PT_MAXC];
+        bernstein_eval(t, u, v, nderiv, B);
+        if (bez) {
+            for (int d = 0; d < rows; ++d)
+                for (int g = 0; g < nc; ++g) {
+                    double bg = B[d * nc + g];
+                    for (int c = 0; c < ncomp; ++c) out[d * ncomp + c] += bg * bez[g * ncomp + c];
+                }
+        } else {
+            const double *S = t->bezier + P->bez_off;
+            const int *cv = t->cv + P->cv_off;
+            for (int d = 0; d < rows; ++d)
+                for (int b = 0; b < nc; ++b) {
+                    double wb = 0;
+                    for (int g = 0; g < nc; ++g) wb += B[d * nc + g] * S[g * nc + b];
+                    const double *cb = control + (size_t)cv[b] * ncomp;
+                    for (int c = 0; c < ncomp; ++c) out[d * ncomp + c] += wb * (cb[c] - ref[c]);
+                }
+        }
+        for (int c = 0; c < ncomp; ++c) out[c] += ref[c];
+        if (fast) *fast = 1;
+        return OSDM_OK;
+    }
+    osdm_status s = eval_ring(t, P, u, v, nderiv, ws, err);
+    if (s) return s;
+    const osdm_chart *ch = &t->chart[P->chart];
+    const int *rl = t->ring + P->ring_off;
+    for (int j = 0; j < P->nring; ++j) {
+        const int *cps = ch->cp + (size_t)rl[j] * nc;
+        const double *vj = ws->vals + (size_t)j * nc * 6;
+        for (int b = 0; b < nc; ++b) {
+            const double *val = vj + 6 * b;
+            if (val[0] == 0 && val[1] == 0 && val[2] == 0 && val[3] == 0 && val[4] == 0 && val[5] == 0) continue;
+            const double *cb = control + (size_t)cps[b] * ncomp;
+            for (int d = 0; d < rows; ++d)
+                for (int c = 0; c < ncomp; ++c) out[d * ncomp + c] += val[d] * (cb[c] - ref[c]);
+        }
+    }
+    for (int c = 0; c < ncomp; ++c) out[c] += ref[c];
+    chart_to_uv(P->e, nderiv, out, (size_t)ncomp, ncomp);
+    if (fast) *fast = 0;
+    return OSDM_OK;
+}

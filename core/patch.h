@@ -1,0 +1,164 @@
+/* patch.h (internal): the patch table of the manifold spline (DESIGN 4.10): one
+ * patch per evaluable face, its control points, its development into a planar
+ * DMS domain, the core-Bezier fast path, and the evaluation of one point.
+ * Also declares the internal view of an osdm_spline (implemented in spline.c)
+ * that eval.c, the tests and the tools use.
+ *
+ * Evaluable face I: in the atlas domain, no corner a singular vertex (atlas
+ * vertex_order != 0), every face of its ring (faces sharing a vertex with I,
+ * osdm_atlas_face_ring) with a positively oriented frame and valid knots
+ * (every area(Delta^J_beta) > 0), and the ring develops (osdm_atlas_develop)
+ * with every vertex landing at one position.
+ *
+ * Charts. Developments are shared: evaluable faces are grouped into charts of
+ * at most `chart_faces` faces (BFS-grown, deterministic), each chart developed
+ * once into its seed face's frame together with the rings of its faces, and
+ * compiled into one osdm_dms_domain (the ring domains of neighbouring faces
+ * overlap almost entirely, so one domain per face would store every simplex
+ * spline about 13 times: 142 KB per face for n = 3). A chart whose development
+ * does not put every vertex at one place (it wraps around a handle) is split
+ * until it does; chart_faces = 1 gives one development per face, its ring.
+ * The patch of I evaluates exactly the basis functions of I's ring faces in
+ * its chart's domain (osdm_dms_eval_faces), so the choice of charts changes
+ * the result only by rounding.
+ *
+ * Fast path. With rho the largest cloud radius among the ring's vertices, no
+ * basis function of another face and no knot line of I's own reaches a point
+ * of I farther than rho from every edge of I (the core: I shrunk about its
+ * incentre). There F = sum_beta c^I_beta N^I_beta is one polynomial p, the one
+ * whose blossom at X^I_beta is c^I_beta (polynomial reproduction), so its
+ * Bezier points over I in (u, v) are b = M^-1 c, M[beta][gamma] = blossom of
+ * the Bernstein polynomial B_gamma at X^I_beta: an exact constant stencil per
+ * face over I's own (n+1)(n+2)/2 control points (M is close to the identity for
+ * small clouds, so well conditioned). Points of the core are evaluated in
+ * Bernstein form; all others by the full recurrence.
+ *
+ * Output layout of the evaluators: 6 rows, P, Du, Dv, Duu, Duv, Dvv, with
+ * derivatives in OpenSubdiv's (u, v) of the face (corner 0 at (0,0), 1 at (1,0),
+ * 2 at (0,1)); rows beyond nderiv are written as 0.
+ */
+#ifndef OSDM_INTERNAL_PATCH_H
+#define OSDM_INTERNAL_PATCH_H
+
+#include <stddef.h>
+
+#include "atlas.h"
+#include "controlnet.h"
+#include "dms.h"
+#include "forms.h"
+#include "knots.h"
+#include "osdm/osdm_spline.h"
+#include "topology.h"
+
+/* Why a face is not evaluable. */
+typedef enum osdm_patch_reason {
+    OSDM_PATCH_OK = 0,
+    OSDM_PATCH_NOT_COVERED = 1,     /* component outside the atlas */
+    OSDM_PATCH_SINGULAR_CORNER = 2, /* a corner is a singular vertex */
+    OSDM_PATCH_FLIPPED_RING = 3,    /* a ring face has a flipped frame */
+    OSDM_PATCH_INVALID_KNOTS = 4,   /* a ring face has a degenerate or reversed Delta^J_beta */
+    OSDM_PATCH_RING_LIMIT = 5,      /* more ring faces than OSDM_PATCH_MAX_RING */
+    OSDM_PATCH_DEVELOPMENT = 6      /* the ring does not develop into one consistent planar domain */
+} osdm_patch_reason;
+
+/* One line of text for a reason ("a corner is a singular point", ...). */
+const char *osdm_patch_reason_text(int reason);
+
+#define OSDM_PATCH_MAX_RING 256
+#define OSDM_PATCH_MAX_COEF ((OSDM_DMS_MAX_DEGREE + 1) * (OSDM_DMS_MAX_DEGREE + 2) / 2)
+#define OSDM_PATCH_DEFAULT_CHART_FACES 512
+
+typedef struct osdm_chart {
+    int nfaces;             /* faces of the domain */
+    int *faces;             /* mesh face of each domain face */
+    int *cp;                /* nfaces * ncoef: control point of (domain face, beta) */
+    osdm_dms_domain *dom;
+} osdm_chart;
+
+typedef struct osdm_patch {
+    int face, chart;
+    int nring, ring_off;    /* ring[ring_off ..]: the ring's faces as domain faces of the chart (face first);
+                               cvmap[(ring_off + j) * ncoef + beta]: local control point of (ring face j, beta) */
+    int ncv, cv_off;        /* cv[cv_off ..]: the patch's control points (the face's own ncoef first, in beta order) */
+    double q[6];            /* corners in the chart's frame */
+    double e[4];            /* q1 - q0, q2 - q0 */
+    double rho;             /* largest cloud radius of the ring's vertices */
+    double core_lo[3];      /* fast path iff lambda_k > core_lo[k] for k = 0..2 (lambda = (1-u-v, u, v)) */
+    double core_ratio;      /* core / face, linear ratio (0: no core) */
+    int bez_off;            /* bezier[bez_off ..]: ncoef x ncoef, Bezier point gamma = sum_beta S[gamma][beta] c^I_beta; -1: none */
+} osdm_patch;
+
+typedef struct osdm_patch_options {
+    int chart_faces;        /* <= 0: OSDM_PATCH_DEFAULT_CHART_FACES */
+    int threads;            /* construction threads, 0 = all */
+} osdm_patch_options;
+
+typedef struct osdm_patch_table {
+    int degree, ncoef, nf;
+    int npatches, ncharts;
+    int *patch_of_face;     /* nf: patch index, -1 if not evaluable */
+    unsigned char *reason;  /* nf: osdm_patch_reason */
+    osdm_patch *patch;      /* npatches */
+    osdm_chart *chart;      /* ncharts */
+    int *ring;
+    unsigned short *cvmap;
+    int *cv;
+    double *bezier;
+    int max_ring, max_cv;
+    double area, core_area; /* over patches, in the atlas metric */
+    size_t graph_bytes, bytes;
+    size_t workspace_bytes; /* one thread's scratch once it has touched every chart */
+    int max_chart_nodes;
+    /* Bernstein index tables of degree n: level n-1 and n-2 neighbours of each gamma (-1 if absent). */
+    short dn1[OSDM_PATCH_MAX_COEF][3];
+    short dn2[OSDM_PATCH_MAX_COEF][6]; /* pairs (0,0) (0,1) (0,2) (1,1) (1,2) (2,2) */
+    double multi[3][OSDM_PATCH_MAX_COEF]; /* multinomial coefficients of levels n, n-1, n-2 */
+    int lvl_exp[3][OSDM_PATCH_MAX_COEF][3]; /* exponents of each index of levels n, n-1, n-2 */
+} osdm_patch_table;
+
+osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                    const osdm_controlnet *cn, const osdm_patch_options *opt,
+                                    osdm_patch_table *out, osdm_error *err);
+void osdm_patch_table_free(osdm_patch_table *t);
+
+/* Scratch of one thread: one DMS workspace per chart, made on first use. */
+typedef struct osdm_patch_ws osdm_patch_ws;
+osdm_status osdm_patch_ws_create(const osdm_patch_table *t, osdm_patch_ws **out, osdm_error *err);
+void osdm_patch_ws_destroy(osdm_patch_ws *ws);
+
+/* 1 if (u, v) of patch p lies in its core (evaluated by the fast path). */
+int osdm_patch_in_core(const osdm_patch_table *t, int p, double u, double v);
+
+/* Basis weights of patch p at (u, v): w[d * ncv + i] for control point cv[cv_off + i].
+ * force_full: use the full recurrence even on the core. *fast (may be NULL) tells
+ * which path ran. (u, v) outside the triangle are evaluated in the same
+ * development (meaningful near the face). */
+osdm_status osdm_patch_eval_basis(const osdm_patch_table *t, int p, double u, double v, int nderiv,
+                                  int force_full, double *w, int *fast, osdm_patch_ws *ws, osdm_error *err);
+
+/* The Bezier points of patch p's core polynomial on control data (control[cp * ncomp + c]),
+ * relative to the face's first control point (cv[cv_off], added back by osdm_patch_eval):
+ * bez[gamma * ncomp + c]. Nothing is written for a patch without a core. */
+void osdm_patch_bezier_points(const osdm_patch_table *t, int p, const double *control, int ncomp, double *bez);
+
+/* The spline on control data at (u, v) of patch p: out[d * ncomp + c]. bez: the
+ * patch's Bezier points (osdm_patch_bezier_points) or NULL (then computed here). */
+osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
+                            const double *control, int ncomp, const double *bez, double *out, int *fast,
+                            osdm_patch_ws *ws, osdm_error *err);
+
+/* Internal view of a spline (spline.c). */
+const osdm_mesh *osdm_spline_mesh(const osdm_spline *s);
+const osdm_atlas *osdm_spline_atlas(const osdm_spline *s);
+const osdm_knots *osdm_spline_knots(const osdm_spline *s);
+const osdm_holomorphic *osdm_spline_holomorphic(const osdm_spline *s);
+const osdm_controlnet *osdm_spline_controlnet(const osdm_spline *s);
+const osdm_patch_table *osdm_spline_patch_table(const osdm_spline *s);
+/* The patch workspace inside a spline workspace. */
+osdm_patch_ws *osdm_spline_workspace_patch(osdm_spline_workspace *ws);
+/* A patch workspace from the spline's pool (kept warm between calls; thread-safe), or a
+ * temporary one when all slots are taken (*slot = -1). NULL (err filled) when out of memory. */
+osdm_patch_ws *osdm_spline_acquire_ws(const osdm_spline *s, int *slot, osdm_error *err);
+void osdm_spline_release_ws(const osdm_spline *s, int slot, osdm_patch_ws *ws);
+
+#endif
