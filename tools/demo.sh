@@ -8,4 +8,4 @@ if [ ! -x build/tools/osdm ] || [ -n "$(find core osd_manifold tools compare -ne
     cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
     cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target osdm >/dev/null
 fi
-exec build/tools/osdm info data/eight.off "$@"
+exec build/tools/osdm demo "$@"
