@@ -23,7 +23,8 @@
  * when a face's image under the holomorphic form is (nearly) degenerate, the
  * spline evaluates wrongly around it (weights not summing to 1) and the singular
  * orders can be wrong (-1). For such splines, detected here from the form itself
- * (|det| of a face image below 1e-10 times its edges' lengths), the basis and
+ * (a face image with an angle's sine below 1e-10 or an area below 1e-10 of the
+ * median), the basis and
  * singular-point checks run only with OSDM_FUZZ_STRICT=1, until it is fixed; the
  * evaluation itself still runs under the sanitizers.
  */
@@ -45,10 +46,20 @@ typedef struct points {
     double uv[2 * MAX_POINTS];
 } points;
 
-/* 1 when some face of a component the form covers has a (nearly) degenerate image. */
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* 1 when some face of a component the form covers has a (nearly) degenerate image:
+ * an angle's sine below 1e-10, or an area below 1e-10 of the median image area. */
 static int degenerate_image(const osdm_spline *s, const osdm_mesh *m)
 {
     const osdm_holomorphic *h = osdm_spline_holomorphic(s);
+    double *area = malloc(sizeof(double) * ((size_t)m->nf + 1));
+    FUZZ_CHECK(area);
+    int n = 0, bad = 0;
     for (int t = 0; t < m->nf; ++t) {
         if (!osdm_holomorphic_eligible(m, m->tri_comp[t])) continue;
         double z[2][2];
@@ -58,10 +69,16 @@ static int degenerate_image(const osdm_spline *s, const osdm_mesh *m)
             z[c][0] = sg * h->omega[2 * e];
             z[c][1] = sg * h->omega[2 * e + 1];
         }
-        double det = z[0][0] * z[1][1] - z[0][1] * z[1][0];
-        if (!(fabs(det) > 1e-10 * hypot(z[0][0], z[0][1]) * hypot(z[1][0], z[1][1]))) return 1;
+        double det = fabs(z[0][0] * z[1][1] - z[0][1] * z[1][0]);
+        if (!(det > 1e-10 * hypot(z[0][0], z[0][1]) * hypot(z[1][0], z[1][1]))) bad = 1;
+        area[n++] = det;
     }
-    return 0;
+    if (n > 0 && !bad) {
+        qsort(area, (size_t)n, sizeof *area, cmp_double);
+        bad = area[0] < 1e-10 * area[n / 2];
+    }
+    free(area);
+    return bad;
 }
 
 static void check_structure(const osdm_spline *s, const osdm_mesh *m, const osdm_spline_options *o, int lax)

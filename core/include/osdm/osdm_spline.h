@@ -43,7 +43,7 @@ typedef enum osdm_atlas_kind {
 } osdm_atlas_kind;
 
 typedef struct osdm_spline_options {
-    int degree;                   /* 2 or 3; 0 selects 3 */
+    int degree;                   /* 2 or 3; 0 selects 3 (1 and 4..8 work, untested) */
     osdm_atlas_kind atlas;
     double knot_fraction;         /* knot cloud radius / distance to the nearest opposite edge; <= 0: 0.2 */
     const double *holomorphic_coefficients; /* optional explicit choice of form (see forms.h) */
@@ -55,7 +55,11 @@ typedef struct osdm_spline_options {
 
 void osdm_spline_options_default(osdm_spline_options *opt);
 
-/* Builds the spline. The mesh must outlive the spline. */
+/* Builds the spline: homology, holomorphic 1-form (explicit coefficients or the
+ * uniformity criterion, see core/forms.h), affine atlas, knot clouds, control net,
+ * patch table. The mesh must outlive the spline. A mesh without a closed component
+ * of genus >= 1 fails with OSDM_ERR_TOPOLOGY ("holomorphic atlas needs a closed
+ * surface of genus >= 1"); OSDM_ATLAS_CONE fails with OSDM_ERR_UNSUPPORTED for now. */
 osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options *opt, osdm_spline **out,
                                osdm_error *err);
 void osdm_spline_destroy(osdm_spline *s);
