@@ -69,6 +69,9 @@ static inline int osdm_orient2d_sign_fast(const double a[2], const double b[2], 
                                              (detright < 0 ? -detright : detright));
     if (det > bound) return 1;
     if (-det > bound) return -1;
+    /* Both products exactly zero because a factor is (points on a knot line through
+     * equal coordinates, common at tessellation vertices): the sign is exactly 0. */
+    if ((a[0] == c[0] || b[1] == c[1]) && (a[1] == c[1] || b[0] == c[0])) return 0;
     return osdm_orient2d_sign_exact(a, b, c);
 }
 
