@@ -33,6 +33,7 @@ void osdm_atlas_free(osdm_atlas *a)
     free(a->corner);
     free(a->to_face);
     free(a->in_domain);
+    free(a->flipped);
     free(a->vertex_order);
     free(a->angle_sum);
     memset(a, 0, sizeof *a);
@@ -59,12 +60,14 @@ osdm_status osdm_atlas_from_holomorphic(const osdm_mesh *m, const osdm_holomorph
     out->corner = calloc((size_t)6 * m->nf, sizeof *out->corner);
     out->to_face = calloc((size_t)3 * m->nf, sizeof *out->to_face);
     out->in_domain = calloc((size_t)m->nf, 1);
+    out->flipped = malloc((size_t)m->nf + 1);
     out->vertex_order = calloc((size_t)m->nv, sizeof *out->vertex_order);
     out->angle_sum = calloc((size_t)m->nv, sizeof *out->angle_sum);
-    if (!out->corner || !out->to_face || !out->in_domain || !out->vertex_order || !out->angle_sum) {
+    if (!out->corner || !out->to_face || !out->in_domain || !out->flipped || !out->vertex_order || !out->angle_sum) {
         osdm_atlas_free(out);
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     }
+    memcpy(out->flipped, h->face_flipped, (size_t)m->nf);
     for (int t = 0; t < m->nf; ++t) {
         if (!osdm_holomorphic_eligible(m, m->tri_comp[t])) continue;
         out->in_domain[t] = 1;

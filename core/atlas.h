@@ -38,6 +38,7 @@ typedef struct osdm_atlas {
     double *corner;         /* 6 nf: corner k of face t at corner[6t + 2k], in t's frame */
     osdm_rigid2 *to_face;   /* 3 nf: for interior half-edge h, the map from face(twin h)'s frame into face(h)'s */
     unsigned char *in_domain; /* nf: face belongs to a component the atlas covers */
+    unsigned char *flipped;   /* nf: the frame is not a valid chart (a zero of the form inside it, forms.c) */
     int *vertex_order;      /* nv: cone excess in units of 2 pi (0 regular, k for angle 2 pi (k+1)) */
     double *angle_sum;      /* nv: total angle of the frames at each vertex */
 } osdm_atlas;

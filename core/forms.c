@@ -34,6 +34,7 @@ void osdm_holomorphic_free(osdm_holomorphic *h)
     free(h->coefficients);
     free(h->omega);
     free(h->vertex_order);
+    free(h->face_flipped);
     free(h->sing);
     memset(h, 0, sizeof *h);
 }
@@ -182,7 +183,57 @@ static double select_uniform(const select_ctx *x, double *best)
     return best_u;
 }
 
-static int face_flipped(const osdm_mesh *m, const double *omega, int t);
+/* Image edge vectors z[k] of face t under the form. */
+static void face_image(const osdm_mesh *m, const double *omega, int t, double z[3][2])
+{
+    for (int c = 0; c < 3; ++c) {
+        int h = 3 * t + c;
+        double s = he_sign(m, h);
+        z[c][0] = s * omega[2 * m->he_edge[h]];
+        z[c][1] = s * omega[2 * m->he_edge[h] + 1];
+    }
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Classifies the face images of one component: a face counts as flipped (a zero of
+ * the form inside it) when its image is not clearly positively oriented,
+ * det <= 1e-10 (|z0|^2 + |z1|^2 + |z2|^2), or when the form nearly vanishes on it,
+ * image size below 1e-6 of the component's median. One rule, used by the zeros, the
+ * counts and the atlas, so a nearly degenerate image is never treated as regular. */
+static osdm_status classify_faces(const osdm_mesh *m, int comp, osdm_holomorphic *out, osdm_error *err)
+{
+    int nfc = 0;
+    double *size = malloc(sizeof *size * (size_t)m->nf + 1);
+    if (!size) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int t = 0; t < m->nf; ++t) {
+        if (m->tri_comp[t] != comp) continue;
+        double z[3][2];
+        face_image(m, out->omega, t, z);
+        size[nfc++] = fmax(hypot(z[0][0], z[0][1]), fmax(hypot(z[1][0], z[1][1]), hypot(z[2][0], z[2][1])));
+    }
+    qsort(size, (size_t)nfc, sizeof *size, cmp_double);
+    const double tiny = nfc ? 1e-6 * size[nfc / 2] : 0;
+    free(size);
+    for (int t = 0; t < m->nf; ++t) {
+        if (m->tri_comp[t] != comp) continue;
+        double z[3][2];
+        face_image(m, out->omega, t, z);
+        double det = z[0][0] * z[1][1] - z[0][1] * z[1][0];
+        double n2 = 0, big = 0;
+        for (int c = 0; c < 3; ++c) {
+            double l2 = z[c][0] * z[c][0] + z[c][1] * z[c][1];
+            n2 += l2;
+            big = fmax(big, sqrt(l2));
+        }
+        out->face_flipped[t] = !(det > 1e-10 * n2) || !(big > tiny);
+    }
+    return OSDM_OK;
+}
 
 /* ---- one component ---- */
 static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, int comp,
@@ -332,6 +383,7 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
     }
 
     /* 5. Face images: flips and angle distortion. */
+    if ((st = classify_faces(m, comp, out, err))) return st;
     double dsum = 0;
     long long dn = 0;
     cs->angle_distortion_max = 0;
@@ -345,7 +397,7 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
             z[c][0] = s * out->omega[2 * m->he_edge[h]];
             z[c][1] = s * out->omega[2 * m->he_edge[h] + 1];
         }
-        if (face_flipped(m, out->omega, t)) cs->flipped_faces++;
+        if (out->face_flipped[t]) cs->flipped_faces++;
         face_frame(m, t, q);
         for (int c = 0; c < 3; ++c) {
             /* Angle at corner c: from edge c (outgoing) to the reverse of edge c-1 (incoming). */
@@ -362,7 +414,9 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
     }
     cs->angle_distortion_mean = dn ? dsum / (double)dn : 0;
 
-    /* 6. Zeros: winding of the outgoing edge images around each vertex. */
+    /* 6. Zeros: winding of the outgoing edge images around each vertex, from the
+     * image's interior angles, negative on faces classified as flipped (so a flipped
+     * face's angles sum to -pi exactly and the index sum identity of merge_zeros holds). */
     for (int v = 0; v < m->nv; ++v) {
         if (m->vert_comp[v] != comp) continue;
         int h0 = m->vert_he[v], h = h0;
@@ -372,7 +426,8 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
             double s1 = he_sign(m, h), s2 = -he_sign(m, hp);
             double ax = s1 * out->omega[2 * m->he_edge[h]], ay = s1 * out->omega[2 * m->he_edge[h] + 1];
             double bx = s2 * out->omega[2 * m->he_edge[hp]], by = s2 * out->omega[2 * m->he_edge[hp] + 1];
-            total += angle_between(ax, ay, bx, by);
+            double ang = fabs(angle_between(ax, ay, bx, by));
+            total += out->face_flipped[h / 3] ? -ang : ang;
             h = osdm_he_rotate_ccw(m, h);
         } while (h >= 0 && h != h0);
         out->vertex_order[v] = (int)lround(total / (2 * FORMS_PI)) - 1;
@@ -387,18 +442,6 @@ static int uf_root(int *p, int x)
         x = p[x];
     }
     return x;
-}
-
-static int face_flipped(const osdm_mesh *m, const double *omega, int t)
-{
-    double z[2][2];
-    for (int c = 0; c < 2; ++c) {
-        int h = 3 * t + c;
-        double s = he_sign(m, h);
-        z[c][0] = s * omega[2 * m->he_edge[h]];
-        z[c][1] = s * omega[2 * m->he_edge[h] + 1];
-    }
-    return z[0][0] * z[1][1] - z[0][1] * z[1][0] <= 0;
 }
 
 /* Singular points. A vertex's index is the winding of its outgoing edge images
@@ -426,7 +469,7 @@ static osdm_status merge_zeros(const osdm_mesh *m, osdm_holomorphic *out, osdm_e
         order[v] = out->vertex_order[v];
     }
     for (int t = 0; t < m->nf; ++t) {
-        if (!osdm_holomorphic_eligible(m, m->tri_comp[t]) || !face_flipped(m, out->omega, t)) continue;
+        if (!out->face_flipped[t]) continue;
         active[nv + t] = 1;
         order[nv + t] = 1;
         for (int c = 0; c < 3; ++c) {
@@ -520,10 +563,12 @@ osdm_status osdm_holomorphic_compute(const osdm_mesh *m, const osdm_homology *hb
     out->coefficients = calloc((size_t)ncoef, sizeof *out->coefficients);
     out->omega = calloc((size_t)2 * m->ne, sizeof *out->omega);
     out->vertex_order = calloc((size_t)m->nv, sizeof *out->vertex_order);
+    out->face_flipped = calloc((size_t)m->nf + 1, 1);
     out->basis = calloc((size_t)out->ncomp, sizeof *out->basis);
     out->conjugate = calloc((size_t)out->ncomp, sizeof *out->conjugate);
     osdm_status st = OSDM_OK;
-    if (!out->stats || !out->coefficients || !out->omega || !out->vertex_order || !out->basis || !out->conjugate) {
+    if (!out->stats || !out->coefficients || !out->omega || !out->vertex_order || !out->face_flipped || !out->basis ||
+        !out->conjugate) {
         st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
     }

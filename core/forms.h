@@ -80,6 +80,7 @@ typedef struct osdm_holomorphic {
     int ncoef;
     double *omega;               /* 2 * ne: (re, im) of the chosen form per edge; 0 off eligible components */
     int *vertex_order;           /* nv: zero order at each vertex (0 regular) */
+    unsigned char *face_flipped; /* nf: image not clearly positive, or the form nearly vanishes (forms.c) */
     int nsing;
     osdm_singular_point *sing;
     /* Harmonic basis and conjugates, per eligible component: 2g forms each of ne values. */

@@ -193,7 +193,7 @@ static unsigned char face_reason(const osdm_mesh *m, const osdm_atlas *a, const 
     for (int i = 0; i < nr; ++i) {
         int f = ring[i];
         if (!a->in_domain[f]) return OSDM_PATCH_NOT_COVERED;
-        if (!(frame_area2(a->corner + 6 * f) > 0)) return OSDM_PATCH_FLIPPED_RING;
+        if (a->flipped[f] || !(frame_area2(a->corner + 6 * f) > 0)) return OSDM_PATCH_FLIPPED_RING;
         if (!knots_ok[f]) return OSDM_PATCH_INVALID_KNOTS;
     }
     osdm_rigid2 maps[OSDM_PATCH_MAX_RING];

@@ -162,9 +162,10 @@ void test_factory_outlives_refiner(void **)
     assert_true(std::isfinite(P[0]) && std::isfinite(P[1]) && std::isfinite(P[2]));
 }
 
+#if OSDM_HAVE_OPENSUBDIV
+// OpenSubdiv's own Bfr::Tessellation over our surfaces (only where OpenSubdiv is built in).
 void test_tessellation(void **)
 {
-#if OSDM_HAVE_OPENSUBDIV
     Bfr::RefinerSurfaceFactory<> factory(*g->refiner);
     Bfr::Surface<float> surface;
     assert_true(factory.InitVertexSurface(0, &surface));
@@ -186,10 +187,8 @@ void test_tessellation(void **)
         for (int k = 0; k < 3; ++k) worst = std::fmax(worst, std::fabs(P[k] - ref[0][k]));
     }
     assert_true(worst < 1e-5 * g->mesh.diag);
-#else
-    skip();
-#endif
 }
+#endif
 
 } // namespace
 
@@ -199,7 +198,9 @@ int main(void)
         cmocka_unit_test(test_surface_float),
         cmocka_unit_test(test_surface_double),
         cmocka_unit_test(test_factory_outlives_refiner),
+#if OSDM_HAVE_OPENSUBDIV
         cmocka_unit_test(test_tessellation),
+#endif
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -1,13 +1,11 @@
-// test_osd_openmesh.cpp: TopologyRefinerFactory for OpenMesh meshes
+// test_om_osd_openmesh.cpp: TopologyRefinerFactory for OpenMesh meshes
 // (far/topologyRefinerFactoryOpenMesh.h): a TriMesh and a PolyMesh built from the same
 // torus give the same spline as the TopologyDescriptor path (positions as the domain
 // metric), and invalid OpenMesh input is refused through the error callback.
-// Only in builds with OpenMesh (OSDM_HAVE_OPENMESH); otherwise the tests are skipped.
-#if OSDM_HAVE_OPENMESH
+// Built only with OpenMesh (tests/CMakeLists.txt: test_om_*).
 // OpenMesh's property containers trip gcc 12's -Wmaybe-uninitialized in their own templates.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "osd_manifold/far/topologyRefinerFactoryOpenMesh.h"
-#endif
 #include "osd_manifold/far/patchMap.h"
 #include "osd_manifold/far/patchTableFactory.h"
 #include "osd_manifold/far/topologyDescriptor.h"
@@ -30,7 +28,6 @@ namespace Far = OsdManifold::Far;
 
 namespace {
 
-#if OSDM_HAVE_OPENMESH
 typedef OpenMesh::TriMesh_ArrayKernelT<> TriMesh;
 typedef OpenMesh::PolyMesh_ArrayKernelT<> PolyMesh;
 
@@ -103,11 +100,6 @@ void test_openmesh_errors(void **)
     assert_int_equal(osdtest::Messages::errors().size(), 1);
     osdtest::Messages::uninstall();
 }
-#else
-void test_trimesh_and_polymesh(void **) { skip(); }
-void test_openmesh_errors(void **) { skip(); }
-#endif
-
 } // namespace
 
 int main(void)
