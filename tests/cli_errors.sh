@@ -47,6 +47,13 @@ printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n' >"$tmp/range.obj"
 expect 2 "out of range" info "$tmp/range.obj"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 nan\nf 1 2 3\n' >"$tmp/nan.obj"
 expect 2 "non-finite" info "$tmp/nan.obj"
+expect 1 "2 needed" info "$meshes/torus.off" --form-coefficients 1,0,3
+expect 1 "form-coefficients" info "$meshes/torus.off" --form-coefficients 1,x
+# Explicit coefficients select that form (info echoes them).
+"$osdm" info "$meshes/torus.off" --json --form-coefficients 0.6,-0.8 >"$tmp/out" &&
+    tr -d ' \t\n' <"$tmp/out" | grep -q '"coefficients":\[0.6,-0.8\]' || { echo "FAIL: explicit coefficients"; fails=$((fails + 1)); }
+"$osdm" uv "$meshes/torus.off" -o "$tmp/uv.obj" --checker 8 --form-coefficients 1,0 &&
+    [ "$(grep -c '^vt ' "$tmp/uv.obj")" -eq 7200 ] || { echo "FAIL: uv output"; fails=$((fails + 1)); }
 # A valid mesh: the JSON carries the topology.
 "$osdm" info "$meshes/eight.off" --json >"$tmp/out" || { echo "FAIL: info eight.off"; fails=$((fails + 1)); }
 grep -q '"genus":[[:space:]]*2' "$tmp/out" || { echo "FAIL: genus of eight.off"; fails=$((fails + 1)); }

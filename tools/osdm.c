@@ -1,4 +1,5 @@
 /* osdm.c: the osdm program's entry point: subcommand dispatch, help, shared helpers. */
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,6 +34,8 @@ static const char usage_text[] =
     "  --atlas auto|holomorphic  affine atlas (default auto; the cone metric comes later)\n"
     "  --threads N               threads for construction and evaluation (default: all)\n"
     "  --knot-fraction F         knot cloud radius / distance to the nearest opposite edge (default 0.2)\n"
+    "  --form-coefficients C,... the holomorphic form sum_i c_i (h_i + i *h_i) instead of the most\n"
+    "                            uniform one (2g numbers per component; see info's conformal.coefficients)\n"
     "\n"
     "MESH is an .obj, .off, .ply or .stl file. Face ids are triangle ids after fan triangulation;\n"
     "(u, v) follow OpenSubdiv's triangle convention (corner 0 at (0,0), 1 at (1,0), 2 at (0,1)).\n"
@@ -75,6 +78,21 @@ int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options
         o->knot_fraction = f;
         return 1;
     }
+    if (!strcmp(a, "--form-coefficients")) {
+        if (!has) return cli_usage_error("%s: --form-coefficients needs a list c1,c2,...", cmd), -1;
+        const char *p = argv[++*i];
+        o->num_form_coefficients = 0;
+        for (;;) {
+            double c = strtod(p, &end);
+            if (end == p || !isfinite(c) || o->num_form_coefficients == 64)
+                return cli_usage_error("%s: --form-coefficients needs up to 64 numbers separated by commas", cmd), -1;
+            o->form_coefficients[o->num_form_coefficients++] = c;
+            if (*end == '\0') break;
+            if (*end != ',') return cli_usage_error("%s: --form-coefficients: unexpected '%c'", cmd, *end), -1;
+            p = end + 1;
+        }
+        return 1;
+    }
     if (!strcmp(a, "--atlas")) {
         if (!has) return cli_usage_error("%s: --atlas needs a value", cmd), -1;
         const char *v = argv[++*i];
@@ -93,6 +111,10 @@ osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spli
     so.degree = o->degree;
     so.threads = o->threads;
     if (o->knot_fraction > 0) so.knot_fraction = o->knot_fraction;
+    if (o->num_form_coefficients > 0) {
+        so.holomorphic_coefficients = o->form_coefficients;
+        so.num_holomorphic_coefficients = o->num_form_coefficients;
+    }
     so.atlas = !strcmp(o->atlas, "holomorphic") ? OSDM_ATLAS_HOLOMORPHIC
                                                 : (!strcmp(o->atlas, "cone") ? OSDM_ATLAS_CONE : OSDM_ATLAS_AUTO);
     return osdm_spline_create(m, &so, out, err);

@@ -11,7 +11,7 @@
 #include "topology.h"
 
 static const char uv_help[] =
-    "usage: osdm uv MESH -o OUT.obj [--checker N]\n"
+    "usage: osdm uv MESH -o OUT.obj [--checker N] [--form-coefficients C,...]\n"
     "  writes MESH with per-corner texture coordinates integrated from the holomorphic\n"
     "  1-form; --checker N scales them so the surface holds about N x N unit squares\n";
 
@@ -19,7 +19,12 @@ int cmd_uv(int argc, char **argv)
 {
     const char *path = NULL, *out = NULL;
     double checker = 0;
+    cli_options co;
+    cli_options_init(&co);
     for (int i = 0; i < argc; ++i) {
+        int r = cli_parse_common("uv", argc, argv, &i, &co);
+        if (r < 0) return EXIT_USAGE;
+        if (r > 0) continue;
         if (!strcmp(argv[i], "-o") && i + 1 < argc) out = argv[++i];
         else if (!strcmp(argv[i], "--checker") && i + 1 < argc) {
             char *end;
@@ -46,7 +51,9 @@ int cmd_uv(int argc, char **argv)
         osdm_mesh_destroy(m);
         return cli_fail(&err);
     }
-    if (osdm_holomorphic_compute(m, &hb, NULL, &h, &err)) {
+    osdm_holomorphic_options ho = {OSDM_LAPLACIAN_AUTO, co.num_form_coefficients ? co.form_coefficients : NULL,
+                                   co.num_form_coefficients};
+    if (osdm_holomorphic_compute(m, &hb, &ho, &h, &err)) {
         osdm_homology_free(&hb);
         osdm_mesh_destroy(m);
         return cli_fail(&err);
