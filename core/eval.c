@@ -53,9 +53,8 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
     for (int p = 0; p < t->npatches; ++p)
         if (bezoff[p] >= 0) used[bezoff[p]] = p;
 
-    int nt = 1;
 #ifdef _OPENMP
-    nt = threads > 0 ? threads : omp_get_max_threads();
+    int nt = threads > 0 ? threads : omp_get_max_threads();
     if (nt > npoints / 32 + 1) nt = npoints / 32 + 1;
 #else
     (void)threads;

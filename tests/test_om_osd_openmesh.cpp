@@ -4,7 +4,9 @@
 // metric), and invalid OpenMesh input is refused through the error callback.
 // Built only with OpenMesh (tests/CMakeLists.txt: test_om_*).
 // OpenMesh's property containers trip gcc 12's -Wmaybe-uninitialized in their own templates.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include "osd_manifold/far/topologyRefinerFactoryOpenMesh.h"
 #include "osd_manifold/far/patchMap.h"
 #include "osd_manifold/far/patchTableFactory.h"

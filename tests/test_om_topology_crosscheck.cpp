@@ -1,7 +1,9 @@
 // test_om_topology_crosscheck.cpp: the topology osdm computes for every shared mesh,
 // cross-checked against OpenMesh's own reader and half-edge traversal.
 // OpenMesh's property containers trip gcc 12's -Wmaybe-uninitialized in their own templates.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 

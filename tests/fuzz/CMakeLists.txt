@@ -3,9 +3,9 @@
 # core (and meshFile.cpp for PLY/STL) is compiled a second time here, instrumented
 # with -fsanitize=fuzzer-no-link,address,undefined and assertions on, so the rest
 # of the build stays an ordinary one. Per harness H (obj, off, meshfile, topology,
-# spline) two tests, label "fuzz":
-#   fuzz_H             fuzzes for a fixed number of runs (deterministic: -seed=1,
-#                      -runs) capped by -max_total_time, from the seed corpora;
+# spline) these tests, label "fuzz":
+#   fuzz_H             fuzzes for a fixed number of runs, deterministic (run_fuzz.cmake),
+#                      capped by -max_total_time, from the seed corpora;
 #   fuzz_H_regressions runs the harness once on each file of regressions/H/ (and,
 #                      for the parsers, on the full-size shared meshes);
 #   fuzz_H_pending_F   one per reproducer F of a known bug in pending/H/ (reported,
@@ -20,6 +20,9 @@ endif()
 
 set(OSDM_FUZZ_TIME_SCALE 1 CACHE STRING "Multiplies the runs and time cap of every fuzz test (longer local runs)")
 set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1 -UNDEBUG)
+# No stack-depth coverage: its feature depends on where the stack starts (the
+# environment's size), which would make the fuzz tests' runs differ between shells.
+set(fuzz_cov_flags -fno-sanitize-coverage=stack-depth)
 set(fuzz_src ${CMAKE_CURRENT_SOURCE_DIR})
 set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR})
 
@@ -35,11 +38,12 @@ foreach(s ${core_sources})
 endforeach()
 add_library(osdm_fuzz_core STATIC ${fuzz_core_sources})
 target_include_directories(osdm_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/core/include ${PROJECT_SOURCE_DIR}/core)
-target_compile_options(osdm_fuzz_core PUBLIC ${fuzz_flags} PRIVATE -fsanitize=fuzzer-no-link)
+target_compile_options(osdm_fuzz_core PUBLIC ${fuzz_flags} PRIVATE -fsanitize=fuzzer-no-link ${fuzz_cov_flags})
 target_link_libraries(osdm_fuzz_core PUBLIC CHOLMOD::CHOLMOD m)
-# Comparison tracing (libFuzzer's guide to magic values) only where the input is
-# read and checked: in the numerical files it more than halves the speed and finds
-# nothing (it does not see floating-point comparisons).
+# Comparison tracing (libFuzzer's guide to magic values, for runs by hand: the CTest
+# runs pass -use_cmp=0) only where the input is read and checked: in the numerical
+# files it more than halves the speed and finds nothing (it does not see
+# floating-point comparisons).
 foreach(s ${fuzz_core_sources})
   get_filename_component(n ${s} NAME_WE)
   if(NOT n MATCHES "^(io_.*|mesh|topology|error)$")
@@ -53,7 +57,7 @@ endif()
 function(osdm_fuzz_harness name)
   add_executable(fuzz_${name} ${ARGN})
   target_include_directories(fuzz_${name} PRIVATE ${fuzz_src} ${PROJECT_SOURCE_DIR})
-  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${fuzz_cov_flags})
   target_link_libraries(fuzz_${name} PRIVATE osdm_fuzz_core)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
 endfunction()
@@ -91,15 +95,15 @@ add_test(NAME fuzz_seeds COMMAND osdm_fuzz_seedgen ${fuzz_bin}/seeds ${shared_fo
 set_tests_properties(fuzz_seeds PROPERTIES FIXTURES_SETUP osdm_fuzz_seeds LABELS fuzz)
 
 # Per harness: runs, a time cap (seconds), the longest input and the seed dirs. The
-# runs make a test deterministic (-seed=1: the same inputs every time); they take
-# about 2/3 of the cap on 2 cores with two tests at a time (ctest -j2), so the cap
-# only bounds the time on a slower machine.
+# runs make a test deterministic (the same inputs every time, see run_fuzz.cmake);
+# on 2 cores with two tests at a time they take 5-15 s each, a fraction of the cap,
+# which only bounds the time on a slower or busier machine.
 set(gen ${fuzz_bin}/seeds)
-set(fuzz_obj_args 40000 20 4096 "${fuzz_src}/seeds/obj|${gen}/obj|${OSDM_SHARED_MESHES}|${OSDM_SHARED_MESHES}/bad")
-set(fuzz_off_args 60000 20 4096 "${fuzz_src}/seeds/off|${gen}/off|${OSDM_SHARED_MESHES}")
-set(fuzz_meshfile_args 15000 20 4096 "${fuzz_src}/seeds/meshfile|${gen}/meshfile")
-set(fuzz_topology_args 40000 25 4096 "${gen}/arrays")
-set(fuzz_spline_args 6000 30 4096 "${gen}/arrays")
+set(fuzz_obj_args 60000 25 4096 "${fuzz_src}/seeds/obj|${gen}/obj|${OSDM_SHARED_MESHES}|${OSDM_SHARED_MESHES}/bad")
+set(fuzz_off_args 100000 25 4096 "${fuzz_src}/seeds/off|${gen}/off|${OSDM_SHARED_MESHES}")
+set(fuzz_meshfile_args 30000 25 4096 "${fuzz_src}/seeds/meshfile|${gen}/meshfile")
+set(fuzz_topology_args 60000 25 4096 "${gen}/arrays")
+set(fuzz_spline_args 12000 40 4096 "${gen}/arrays")
 # Full-size inputs replayed once, no truncation.
 set(fuzz_obj_replay "${OSDM_SHARED_MESHES}/*.obj|${OSDM_SHARED_MESHES}/bad/*.obj")
 set(fuzz_off_replay "${OSDM_SHARED_MESHES}/*.off")

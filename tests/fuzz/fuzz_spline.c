@@ -19,22 +19,15 @@
  * the control points; a non-evaluable face gives NaN and OSDM_ERR_NOT_EVALUABLE.
  * Any violation aborts.
  *
- * Known bug (reported, reproducers in pending/spline/, see pending/README.md):
- * when a face's image under the holomorphic form is (nearly) degenerate, the
- * spline evaluates wrongly around it (weights not summing to 1) and the singular
- * orders can be wrong (-1). For such splines, detected here from the form itself
- * (a face image with an angle's sine below 1e-10 or an area below 1e-10 of the
- * median), the basis and
- * singular-point checks run only with OSDM_FUZZ_STRICT=1, until it is fixed; the
- * evaluation itself still runs under the sanitizers.
+ * Bugs found this way (inputs in regressions/spline/): splines built around a
+ * (nearly) degenerate face image of the holomorphic form evaluated wrongly (fixed
+ * in core/forms.c by classifying such faces as flipped).
  */
 #include <math.h>
 
 #include "fuzz_arrays.h"
 #include "fuzz_common.h"
-#include "forms.h"
 #include "osdm/osdm_spline.h"
-#include "patch.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -44,44 +37,10 @@ typedef struct points {
     int n;
     int face[MAX_POINTS];
     double uv[2 * MAX_POINTS];
+    int on_edge[MAX_POINTS]; /* on the triangle's boundary (a knot line) */
 } points;
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* 1 when some face of a component the form covers has a (nearly) degenerate image:
- * an angle's sine below 1e-10, or an area below 1e-10 of the median image area. */
-static int degenerate_image(const osdm_spline *s, const osdm_mesh *m)
-{
-    const osdm_holomorphic *h = osdm_spline_holomorphic(s);
-    double *area = malloc(sizeof(double) * ((size_t)m->nf + 1));
-    FUZZ_CHECK(area);
-    int n = 0, bad = 0;
-    for (int t = 0; t < m->nf; ++t) {
-        if (!osdm_holomorphic_eligible(m, m->tri_comp[t])) continue;
-        double z[2][2];
-        for (int c = 0; c < 2; ++c) {
-            int he = 3 * t + c, e = m->he_edge[he];
-            double sg = m->edge_he[e] == he ? 1 : -1;
-            z[c][0] = sg * h->omega[2 * e];
-            z[c][1] = sg * h->omega[2 * e + 1];
-        }
-        double det = fabs(z[0][0] * z[1][1] - z[0][1] * z[1][0]);
-        if (!(det > 1e-10 * hypot(z[0][0], z[0][1]) * hypot(z[1][0], z[1][1]))) bad = 1;
-        area[n++] = det;
-    }
-    if (n > 0 && !bad) {
-        qsort(area, (size_t)n, sizeof *area, cmp_double);
-        bad = area[0] < 1e-10 * area[n / 2];
-    }
-    free(area);
-    return bad;
-}
-
-static void check_structure(const osdm_spline *s, const osdm_mesh *m, const osdm_spline_options *o, int lax)
+static void check_structure(const osdm_spline *s, const osdm_mesh *m, const osdm_spline_options *o)
 {
     FUZZ_CHECK(osdm_spline_degree(s) == o->degree);
     FUZZ_CHECK(osdm_spline_num_faces(s) == m->nf && osdm_spline_num_base_vertices(s) == m->nv);
@@ -125,10 +84,10 @@ static void check_structure(const osdm_spline *s, const osdm_mesh *m, const osdm
         osdm_spline_singular_point sp = osdm_spline_singular_point_at(s, i);
         FUZZ_CHECK(sp.vertex >= 0 && sp.vertex < m->nv && sp.component >= 0 && sp.component < m->ncomp);
         FUZZ_CHECK(m->vert_comp[sp.vertex] == sp.component);
-        if (!lax) FUZZ_CHECKF(sp.order >= 1, "singular point at vertex %d of order %d", sp.vertex, sp.order);
+        FUZZ_CHECKF(sp.order >= 1, "singular point at vertex %d of order %d", sp.vertex, sp.order);
         order[sp.component] += sp.order;
     }
-    for (int c = 0; c < m->ncomp && !lax; ++c)
+    for (int c = 0; c < m->ncomp; ++c)
         if (m->comp[c].boundary_loops == 0 && m->comp[c].genus >= 1)
             FUZZ_CHECKF(order[c] == 2 * m->comp[c].genus - 2, "component %d of genus %d: singular orders sum to %d",
                         c, m->comp[c].genus, order[c]);
@@ -141,7 +100,7 @@ static void check_structure(const osdm_spline *s, const osdm_mesh *m, const osdm
 
 /* Evaluates the points on the control points of base values; fills out (18 per
  * point: P, Du, Dv, Duu, Duv, Dvv, xyz each) and checks it against the basis. */
-static void evaluate(const osdm_spline *s, const osdm_mesh *m, const points *pts, double *out, int lax)
+static void evaluate(const osdm_spline *s, const osdm_mesh *m, const points *pts, double *out)
 {
     const int ncp = osdm_spline_num_control_points(s), maxp = osdm_spline_max_patch_size(s);
     double *base = malloc(sizeof(double) * 3 * ((size_t)m->nv + 1));
@@ -175,17 +134,30 @@ static void evaluate(const osdm_spline *s, const osdm_mesh *m, const points *pts
         for (int d = 0; d < 6; ++d) w[d] = wts + (size_t)d * (size_t)maxp;
         st = osdm_spline_evaluate_basis(s, f, u, v, w[0], w[1], w[2], w[3], w[4], w[5], NULL, &err);
         FUZZ_CHECKF(st == OSDM_OK, "basis of face %d at (%g, %g): %s", f, u, v, err.message);
+        /* Relative tolerances per derivative order, against the largest weight sum
+         * |w| of that order: on poorly shaped meshes derivatives lose digits (seen:
+         * second derivative weights of 7e6 along an edge, their sums off by 3e-4,
+         * a mixed one with |w| = 21 off by 2e-4); the bugs looked for are O(1). */
+        static const double tol[6] = {1e-9, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6};
+        static const int order[6] = {0, 1, 1, 2, 2, 2};
+        double sum[6], abs[6], group[3] = {0, 0, 0};
         for (int d = 0; d < 6; ++d) {
-            double sum = 0, abs = 0;
+            sum[d] = abs[d] = 0;
             for (int k = 0; k < n; ++k) {
                 FUZZ_CHECK(isfinite(w[d][k]));
-                sum += w[d][k];
-                abs += fabs(w[d][k]);
+                sum[d] += w[d][k];
+                abs[d] += fabs(w[d][k]);
             }
-            const double want = d == 0 ? 1 : 0;
-            if (lax) continue;
-            FUZZ_CHECKF(fabs(sum - want) <= 1e-8 * (1 + abs), "face %d (%g, %g): weights %d sum to %.17g", f, u, v,
-                        d, sum);
+            group[order[d]] = fmax(group[order[d]], abs[d]);
+        }
+        for (int d = 0; d < 6; ++d) {
+            const double want = d == 0 ? 1 : 0, g = group[order[d]] / (abs[d] > 0 ? abs[d] : 1);
+            FUZZ_CHECKF(fabs(sum[d] - want) <= tol[d] * (1 + group[order[d]]), "face %d (%g, %g): weights %d sum to %.17g",
+                        f, u, v, d, sum[d]);
+            /* Degree 2 is C^1: its second derivatives jump across knot lines, and on
+             * one (a triangle edge) the basis takes the limit from dms.h's fixed
+             * side, batched evaluation possibly the other. */
+            if (d >= 3 && pts->on_edge[i] && osdm_spline_degree(s) <= 2) continue;
             for (int c = 0; c < 3; ++c) {
                 double x = 0, scale = 0;
                 for (int k = 0; k < n; ++k) {
@@ -193,7 +165,7 @@ static void evaluate(const osdm_spline *s, const osdm_mesh *m, const points *pts
                     scale += fabs(w[d][k] * control[3 * cvs[k] + c]);
                 }
                 const double got = D[d][3 * i + c];
-                FUZZ_CHECKF(isfinite(got) && fabs(got - x) <= 1e-9 * (1 + scale),
+                FUZZ_CHECKF(isfinite(got) && fabs(got - x) <= tol[d] * (1 + scale * fmax(g, 1)),
                             "face %d (%g, %g): output %d.%d is %.17g, the basis gives %.17g", f, u, v, d, c, got, x);
             }
         }
@@ -241,6 +213,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         pts.uv[2 * i] = a / 255.0;
         pts.uv[2 * i + 1] = b / 255.0;
+        pts.on_edge[i] = a == 0 || b == 0 || a + b == 255;
     }
 
     osdm_spline *s = NULL;
@@ -253,18 +226,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     } else if (st) {
         fuzz_check_error(st, &err, 0);
     } else {
-        const int lax = !fuzz_strict() && degenerate_image(s, m);
-        fuzz_note(lax ? "spline: degenerate form image (known bug), lax checks" : "spline: checks", OSDM_OK, &err);
-        check_structure(s, m, &o, lax);
+        check_structure(s, m, &o);
         double *out1 = malloc(sizeof(double) * 18 * (size_t)(pts.n + 1));
         FUZZ_CHECK(out1);
-        evaluate(s, m, &pts, out1, lax);
+        evaluate(s, m, &pts, out1);
         if (twice) {
             osdm_spline *s2 = NULL;
             FUZZ_CHECK(osdm_spline_create(m, &o, &s2, &err) == OSDM_OK);
             double *out2 = malloc(sizeof(double) * 18 * (size_t)(pts.n + 1));
             FUZZ_CHECK(out2);
-            evaluate(s2, m, &pts, out2, lax);
+            evaluate(s2, m, &pts, out2);
             FUZZ_CHECK(memcmp(out1, out2, sizeof(double) * 18 * (size_t)pts.n) == 0);
             const int ncp = osdm_spline_num_control_points(s);
             FUZZ_CHECK(ncp == osdm_spline_num_control_points(s2));

@@ -1,6 +1,6 @@
 # run_fuzz.cmake: the CTest driver of the fuzz tests (cmake -P).
-#   MODE=fuzz:   fresh WORK dir, then [setarch -R] FUZZER -seed=1 -runs=RUNS
-#                -max_total_time=TIME -reload=0 -timeout=10 -rss_limit_mb=2048
+#   MODE=fuzz:   fresh WORK dir, then FUZZER -seed=1 -runs=RUNS -max_total_time=TIME
+#                -reload=0 -use_cmp=0 -timeout=10 -rss_limit_mb=2048
 #                -max_len=MAX_LEN WORK/corpus CORPORA...
 #                (CORPORA: '|'-separated seed dirs, read only; new inputs go to
 #                WORK/corpus, crashes to WORK/artifacts/).
@@ -36,22 +36,11 @@ if(MODE STREQUAL "fuzz")
       list(APPEND dirs "${d}")
     endif()
   endforeach()
-  # Deterministic: the same mutations every run needs the fixed seed, no re-reading
-  # of the corpus dir by the clock (-reload=0) and, since comparison tracing records
-  # pointer values, the same addresses: address randomisation off where setarch can.
-  set(norandom)
-  find_program(SETARCH setarch)
-  if(SETARCH)
-    execute_process(COMMAND uname -m OUTPUT_VARIABLE arch OUTPUT_STRIP_TRAILING_WHITESPACE)
-    execute_process(COMMAND ${SETARCH} ${arch} -R true RESULT_VARIABLE src OUTPUT_QUIET ERROR_QUIET)
-    if(src EQUAL 0)
-      set(norandom ${SETARCH} ${arch} -R)
-    endif()
-  endif()
-  if(NOT norandom)
-    message(STATUS "setarch -R unavailable: the mutations may vary from run to run")
-  endif()
-  set(cmd ${norandom} "${FUZZER}" -seed=1 -runs=${RUNS} -max_total_time=${TIME} -max_len=${MAX_LEN} -reload=0
+  # Deterministic, on any machine and in any environment: the fixed seed, no
+  # re-reading of the corpus dir by the clock (-reload=0), and no comparison-guided
+  # mutations (-use_cmp=0: they record pointer values, which move with the
+  # environment's size); the stack-depth feature is compiled out (CMakeLists.txt).
+  set(cmd "${FUZZER}" -seed=1 -runs=${RUNS} -max_total_time=${TIME} -max_len=${MAX_LEN} -reload=0 -use_cmp=0
       -print_final_stats=1 ${common} "${WORK}/corpus" ${dirs})
 elseif(MODE STREQUAL "pending")
   set(cmd "${FUZZER}" ${common} "${FILES_IN}")
