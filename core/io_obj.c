@@ -254,15 +254,7 @@ osdm_status osdm_parse_obj(const char *data, size_t size, const osdm_read_limits
 osdm_status osdm_read_obj(const char *path, const osdm_read_limits *limits, osdm_mesh_arrays *out,
                           osdm_error *err)
 {
-    if (!out) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "no output arrays given");
-    memset(out, 0, sizeof *out);
-    char *data;
-    size_t size;
-    osdm_status s = osdm_io_read_file(path, &data, &size, err);
-    if (s != OSDM_OK) return s;
-    s = parse_obj(osdm_io_basename(path), data, size, limits, out, err);
-    free(data);
-    return s;
+    return osdm_io_read_and_parse(path, parse_obj, limits, out, err);
 }
 
 void osdm_mesh_arrays_free(osdm_mesh_arrays *arrays)

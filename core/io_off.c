@@ -267,13 +267,5 @@ osdm_status osdm_parse_off(const char *data, size_t size, const osdm_read_limits
 osdm_status osdm_read_off(const char *path, const osdm_read_limits *limits, osdm_mesh_arrays *out,
                           osdm_error *err)
 {
-    if (!out) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "no output arrays given");
-    memset(out, 0, sizeof *out);
-    char *data;
-    size_t size;
-    osdm_status s = osdm_io_read_file(path, &data, &size, err);
-    if (s != OSDM_OK) return s;
-    s = parse_off(osdm_io_basename(path), data, size, limits, out, err);
-    free(data);
-    return s;
+    return osdm_io_read_and_parse(path, parse_off, limits, out, err);
 }

@@ -347,3 +347,17 @@ int osdm_io_reserve(void **p, size_t *cap, size_t need, size_t elem)
     *cap = ncap;
     return 1;
 }
+
+osdm_status osdm_io_read_and_parse(const char *path, osdm_io_parser parse, const osdm_read_limits *limits,
+                                   osdm_mesh_arrays *out, osdm_error *err)
+{
+    if (!out) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "no output arrays given");
+    memset(out, 0, sizeof *out);
+    char *data;
+    size_t size;
+    osdm_status s = osdm_io_read_file(path, &data, &size, err);
+    if (s != OSDM_OK) return s;
+    s = parse(osdm_io_basename(path), data, size, limits, out, err);
+    free(data);
+    return s;
+}

@@ -71,6 +71,12 @@ void osdm_io_limits(const osdm_read_limits *limits, long long *max_vertices, lon
 /* Reads the whole file (malloc'ed into *data, *size bytes; *data is NULL for an
  * empty file). Failure: OSDM_ERR_IO "PATH: cannot open: strerror" / "cannot read"
  * (a directory fails here with EISDIR), or OSDM_ERR_OUT_OF_MEMORY. */
+/* A parser over a memory buffer; name is used in messages. */
+typedef osdm_status (*osdm_io_parser)(const char *name, const char *data, size_t size,
+                                      const osdm_read_limits *limits, osdm_mesh_arrays *out, osdm_error *err);
+/* Reads the file at path and runs parse on it (out cleared first). */
+osdm_status osdm_io_read_and_parse(const char *path, osdm_io_parser parse, const osdm_read_limits *limits,
+                                   osdm_mesh_arrays *out, osdm_error *err);
 osdm_status osdm_io_read_file(const char *path, char **data, size_t *size, osdm_error *err);
 
 /* The file name part of path (after the last '/' or '\\'). */
