@@ -104,6 +104,19 @@ int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options
     return 0;
 }
 
+int cli_parse_rest(const char *cmd, const char *help, const char *arg, cli_options *o)
+{
+    if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
+        fputs(help, stdout);
+        fputs(cli_common_help, stdout);
+        return 2;
+    }
+    if (arg[0] == '-' && arg[1]) return cli_usage_error("%s: unknown option '%s'", cmd, arg), -1;
+    if (o->mesh_path) return cli_usage_error("%s: more than one mesh given", cmd), -1;
+    o->mesh_path = arg;
+    return 1;
+}
+
 osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spline **out, osdm_error *err)
 {
     osdm_spline_options so;

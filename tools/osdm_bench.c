@@ -61,16 +61,10 @@ int cmd_bench_spline(int argc, char **argv)
             if (*end || rate < 1 || rate > 256) return cli_usage_error("bench: --rate must be an integer in [1, 256]");
         } else if (!strcmp(argv[i], "--json")) {
             o.json = 1;
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            fputs(bench_help, stdout);
-            fputs(cli_common_help, stdout);
-            return 0;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cli_usage_error("bench: unknown option '%s'", argv[i]);
-        } else if (!o.mesh_path) {
-            o.mesh_path = argv[i];
         } else {
-            return cli_usage_error("bench: more than one mesh given");
+            int r = cli_parse_rest("bench", bench_help, argv[i], &o);
+            if (r < 0) return EXIT_USAGE;
+            if (r == 2) return 0;
         }
     }
     if (!o.mesh_path) return cli_usage_error("bench: no mesh given");

@@ -26,6 +26,10 @@ void cli_options_init(cli_options *o);
  * returns 1 when consumed (*i then points at the option's value), 0 when argv[*i] is not one of
  * them, -1 after printing a usage error. `cmd` names the subcommand in messages. */
 int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options *o);
+/* What every command accepts after its own options: --help/-h (prints help and the
+ * common options; returns 2), one positional MESH (returns 1); anything else is a
+ * usage error (printed; returns -1). */
+int cli_parse_rest(const char *cmd, const char *help, const char *arg, cli_options *o);
 /* Help lines for the common options. */
 extern const char cli_common_help[];
 

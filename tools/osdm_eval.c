@@ -149,16 +149,10 @@ int cmd_eval(int argc, char **argv)
         if (!strcmp(argv[i], "--coords")) {
             if (i + 1 >= argc) return cli_usage_error("eval: --coords needs a file (or - for stdin)");
             coords_path = argv[++i];
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            fputs(eval_help, stdout);
-            fputs(cli_common_help, stdout);
-            return 0;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cli_usage_error("eval: unknown option '%s'", argv[i]);
-        } else if (!o.mesh_path) {
-            o.mesh_path = argv[i];
         } else {
-            return cli_usage_error("eval: more than one mesh given");
+            int r = cli_parse_rest("eval", eval_help, argv[i], &o);
+            if (r < 0) return EXIT_USAGE;
+            if (r == 2) return 0;
         }
     }
     if (!o.mesh_path) return cli_usage_error("eval: no mesh given");

@@ -62,14 +62,13 @@ int cmd_info(int argc, char **argv)
         int r = cli_parse_common("info", argc, argv, &i, &co);
         if (r < 0) return EXIT_USAGE;
         if (r > 0) continue;
-        if (!strcmp(argv[i], "--json")) co.json = 1;
-        else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            fputs(info_help, stdout);
-            fputs(cli_common_help, stdout);
-            return 0;
-        } else if (argv[i][0] == '-' && argv[i][1]) return cli_usage_error("info: unknown option '%s'", argv[i]);
-        else if (!co.mesh_path) co.mesh_path = argv[i];
-        else return cli_usage_error("info: more than one mesh given");
+        if (!strcmp(argv[i], "--json")) {
+            co.json = 1;
+        } else {
+            r = cli_parse_rest("info", info_help, argv[i], &co);
+            if (r < 0) return EXIT_USAGE;
+            if (r == 2) return 0;
+        }
     }
     const char *path = co.mesh_path, *atlas = co.atlas;
     const int json = co.json;

@@ -66,16 +66,10 @@ int cmd_tessellate(int argc, char **argv)
         } else if (!strcmp(argv[i], "-o")) {
             if (i + 1 >= argc) return cli_usage_error("tessellate: -o needs a file");
             o.output = argv[++i];
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            fputs(tessellate_help, stdout);
-            fputs(cli_common_help, stdout);
-            return 0;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cli_usage_error("tessellate: unknown option '%s'", argv[i]);
-        } else if (!o.mesh_path) {
-            o.mesh_path = argv[i];
         } else {
-            return cli_usage_error("tessellate: more than one mesh given");
+            int r = cli_parse_rest("tessellate", tessellate_help, argv[i], &o);
+            if (r < 0) return EXIT_USAGE;
+            if (r == 2) return 0;
         }
     }
     if (!o.mesh_path) return cli_usage_error("tessellate: no mesh given");
