@@ -180,15 +180,18 @@ static int face_knots_valid(const osdm_mesh *m, const osdm_atlas *a, const osdm_
 
 /* ------------------------------------------------------------------ evaluability */
 
-static unsigned char face_reason(const osdm_mesh *m, const osdm_atlas *a, const unsigned char *knots_ok, int t,
-                                 int *nring_out)
+static unsigned char face_reason(const osdm_mesh *m, const osdm_atlas *a, const osdm_cones *cones,
+                                 const unsigned char *knots_ok, int t, int *nring_out)
 {
     *nring_out = 0;
     if (!a->in_domain[t]) return OSDM_PATCH_NOT_COVERED;
-    for (int c = 0; c < 3; ++c)
-        if (a->vertex_order[m->tri[3 * t + c]] != 0) return OSDM_PATCH_SINGULAR_CORNER;
+    const int cone = osdm_cones_of_face(m, cones, t, NULL, NULL);
+    for (int c = 0; c < 3; ++c) {
+        int v = m->tri[3 * t + c];
+        if (a->vertex_order[v] != 0 && (cone < 0 || cones->cone[cone].vertex != v)) return OSDM_PATCH_SINGULAR_CORNER;
+    }
     int ring[OSDM_PATCH_MAX_RING];
-    int nr = osdm_atlas_face_ring(m, t, ring, OSDM_PATCH_MAX_RING);
+    int nr = osdm_cones_face_ring(m, cones, t, ring, OSDM_PATCH_MAX_RING);
     if (nr > OSDM_PATCH_MAX_RING) return OSDM_PATCH_RING_LIMIT;
     for (int i = 0; i < nr; ++i) {
         int f = ring[i];
@@ -271,17 +274,23 @@ static int grow_int(int **p, int *cap, int need)
 }
 
 /* Develops the faces of `list` and their rings into the frame of list[0].
+ * With expand = 0 the domain is `list` itself.
  * Returns 1 on success (layout filled), 0 when the development is not
  * consistent or not connected, -1 when out of memory. */
 static int try_layout(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k, const int *list, int len,
-                      layout_scratch *S, chart_layout *out)
+                      int expand, layout_scratch *S, chart_layout *out)
 {
     const int n = k->degree;
     int nd = 0, ok = 1, oom = 0;
     int ring[OSDM_PATCH_MAX_RING];
     for (int i = 0; i < len && !oom; ++i) {
-        int nr = osdm_atlas_face_ring(m, list[i], ring, OSDM_PATCH_MAX_RING);
-        if (nr > OSDM_PATCH_MAX_RING) nr = OSDM_PATCH_MAX_RING; /* cannot happen for evaluable faces */
+        int nr = 1;
+        if (expand) {
+            nr = osdm_atlas_face_ring(m, list[i], ring, OSDM_PATCH_MAX_RING);
+            if (nr > OSDM_PATCH_MAX_RING) nr = OSDM_PATCH_MAX_RING; /* cannot happen for evaluable faces */
+        } else {
+            ring[0] = list[i];
+        }
         for (int j = 0; j < nr; ++j) {
             int f = ring[j];
             if (S->local[f] >= 0) continue;
@@ -405,6 +414,23 @@ static int try_layout(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots 
     return ok;
 }
 
+/* Appends L (taking its arrays); frees L and returns -1 when out of memory. */
+static int push_layout(chart_layout **layouts, int *n, int *cap, chart_layout *L)
+{
+    if (*n == *cap) {
+        int ncap = *cap ? 2 * *cap : 64;
+        chart_layout *nl = realloc(*layouts, sizeof *nl * (size_t)ncap);
+        if (!nl) {
+            layout_free(L);
+            return -1;
+        }
+        *layouts = nl;
+        *cap = ncap;
+    }
+    (*layouts)[(*n)++] = *L;
+    return 0;
+}
+
 /* ------------------------------------------------------------------ table */
 
 void osdm_patch_table_free(osdm_patch_table *t)
@@ -424,6 +450,12 @@ void osdm_patch_table_free(osdm_patch_table *t)
     free(t->cvmap);
     free(t->cv);
     free(t->bezier);
+    osdm_cones_free(&t->cones);
+    free(t->fill);
+    free(t->fillpatch);
+    free(t->fill_cp);
+    free(t->fill_map);
+    free(t->fill_coef);
     memset(t, 0, sizeof *t);
 }
 
@@ -522,6 +554,235 @@ static int core_stencil(const osdm_patch_table *t, const osdm_dms_domain *dom, i
     return invert(M, S, nc);
 }
 
+/* ------------------------------------------------------------------ fills */
+
+/* Solves the SPD system N X = R (N nm x nm, R nm x ncol, both overwritten; X in R) by Cholesky; -1 if not SPD. */
+static int spd_solve(double *N, int nm, double *R, int ncol)
+{
+    for (int j = 0; j < nm; ++j) {
+        double d = N[j * nm + j];
+        for (int q = 0; q < j; ++q) d -= N[j * nm + q] * N[j * nm + q];
+        if (!(d > 1e-14 * fabs(N[0]))) return -1;
+        d = sqrt(d);
+        N[j * nm + j] = d;
+        for (int i = j + 1; i < nm; ++i) {
+            double x = N[i * nm + j];
+            for (int q = 0; q < j; ++q) x -= N[i * nm + q] * N[j * nm + q];
+            N[i * nm + j] = x / d;
+        }
+    }
+    for (int c = 0; c < ncol; ++c) {
+        for (int i = 0; i < nm; ++i) {
+            double x = R[i * ncol + c];
+            for (int q = 0; q < i; ++q) x -= N[i * nm + q] * R[q * ncol + c];
+            R[i * ncol + c] = x / N[i * nm + i];
+        }
+        for (int i = nm - 1; i >= 0; --i) {
+            double x = R[i * ncol + c];
+            for (int q = i + 1; q < nm; ++q) x -= N[q * nm + i] * R[q * ncol + c];
+            R[i * ncol + c] = x / N[i * nm + i];
+        }
+    }
+    return 0;
+}
+
+static int index_of(const int *list, int n, int x)
+{
+    for (int i = 0; i < n; ++i)
+        if (list[i] == x) return i;
+    return -1;
+}
+
+/* Fits the fill of every cone whose star is evaluable (fill.h) and turns its
+ * star's patches into fill patches; the star faces of other cones become not
+ * evaluable (without a fill the spline is wrong near the cone). */
+static osdm_status build_fills(osdm_patch_table *t, const osdm_knots *k, osdm_error *err)
+{
+    const osdm_cones *C = &t->cones;
+    const int nm = OSDM_FILL_NMONO;
+    int nfp = 0, nfill = 0;
+    for (int ci = 0; ci < C->ncones; ++ci) {
+        const osdm_cone *cz = &C->cone[ci];
+        int ok = 1;
+        for (int i = 0; i < cz->nfaces; ++i) ok &= t->patch_of_face[C->face[cz->off + i]] >= 0;
+        if (!ok) {
+            for (int i = 0; i < cz->nfaces; ++i) {
+                int f = C->face[cz->off + i];
+                if (t->patch_of_face[f] >= 0) {
+                    t->patch_of_face[f] = -1;
+                    t->reason[f] = OSDM_PATCH_NO_FILL;
+                }
+            }
+            continue;
+        }
+        ++nfill;
+        nfp += cz->nfaces;
+    }
+    if (!nfill) return OSDM_OK;
+    t->fill = calloc((size_t)nfill, sizeof *t->fill);
+    t->fillpatch = calloc((size_t)nfp, sizeof *t->fillpatch);
+    osdm_patch_ws *ws = NULL;
+    osdm_status st = osdm_patch_ws_create(t, &ws, err);
+    if (st) return st;
+    int cpcap = 1024, ncpall = 0, coefcap = 1024, ncoefall = 0, mapcap = 1024, nmap = 0;
+    t->fill_cp = malloc(sizeof(int) * (size_t)cpcap);
+    t->fill_coef = malloc(sizeof(double) * (size_t)coefcap);
+    t->fill_map = malloc(sizeof(int) * (size_t)mapcap);
+    double *w = malloc(sizeof(double) * 6 * (size_t)(t->max_cv + 1));
+    double *N = malloc(sizeof(double) * (size_t)nm * nm);
+    if (!t->fill || !t->fillpatch || !t->fill_cp || !t->fill_coef || !t->fill_map || !w || !N) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (int ci = 0; ci < C->ncones && !st; ++ci) {
+        const osdm_cone *cz = &C->cone[ci];
+        if (t->patch_of_face[C->face[cz->off]] < 0) continue;
+        osdm_fill *F = &t->fill[t->nfills];
+        F->cone = ci;
+        F->cp_off = ncpall;
+        const double rho = k->rho[cz->vertex];
+        /* fill patches and the union of their control points */
+        int fp0 = t->nfillpatches;
+        for (int i = 0; i < cz->nfaces; ++i) {
+            int p = t->patch_of_face[C->face[cz->off + i]];
+            osdm_patch *P = &t->patch[p];
+            osdm_fill_patch *FP = &t->fillpatch[t->nfillpatches++];
+            FP->patch = p;
+            FP->fill = t->nfills;
+            osdm_fill_geom_init(&FP->g, P->q, C->corner[cz->off + i], C->theta[cz->off + i], C->alpha[cz->off + i],
+                                cz->order, rho);
+            for (int j = 0; j < P->ncv; ++j) {
+                int cp = t->cv[P->cv_off + j];
+                if (index_of(t->fill_cp + F->cp_off, F->ncp, cp) >= 0) continue;
+                if (ncpall == cpcap) {
+                    int *q = realloc(t->fill_cp, sizeof(int) * (size_t)(cpcap *= 2));
+                    if (!q) {
+                        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                        goto done;
+                    }
+                    t->fill_cp = q;
+                }
+                t->fill_cp[ncpall++] = cp;
+                ++F->ncp;
+            }
+        }
+        const int ncl = F->ncp;
+        const int *cl = t->fill_cp + F->cp_off;
+        if (ncoefall + nm * ncl > coefcap) {
+            while (ncoefall + nm * ncl > coefcap) coefcap *= 2;
+            double *q = realloc(t->fill_coef, sizeof(double) * (size_t)coefcap);
+            if (!q) {
+                st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                goto done;
+            }
+            t->fill_coef = q;
+        }
+        F->coef_off = ncoefall;
+        double *R = t->fill_coef + ncoefall;
+        ncoefall += nm * ncl;
+        memset(R, 0, sizeof(double) * (size_t)nm * ncl);
+        memset(N, 0, sizeof(double) * (size_t)nm * nm);
+        /* least squares against the spline on a polar grid of the blend ring */
+        const int nr = 8, na = 32 * (cz->order + 1);
+        const osdm_fill_geom *g0 = &t->fillpatch[fp0].g;
+        for (int ir = 0; ir < nr && !st; ++ir) {
+            double r = g0->r1 + (ir + 0.5) * (g0->r2 - g0->r1) / nr;
+            for (int ia = 0; ia < na; ++ia) {
+                double th = (ia + 0.5) * cz->total / na;
+                int i = 0;
+                while (i + 1 < cz->nfaces && C->theta[cz->off + i + 1] <= th) ++i;
+                const osdm_fill_patch *FP = &t->fillpatch[fp0 + i];
+                const osdm_patch *P = &t->patch[FP->patch];
+                double ph = th - C->theta[cz->off + i], cs = cos(ph), sn = sin(ph);
+                double x[2] = {FP->g.z[0] + r * (FP->g.ea[0] * cs - FP->g.ea[1] * sn),
+                               FP->g.z[1] + r * (FP->g.ea[0] * sn + FP->g.ea[1] * cs)};
+                double l[3];
+                bary(P->q, P->q + 2, P->q + 4, x, l);
+                if ((st = osdm_patch_eval_basis(t, FP->patch, l[1], l[2], 0, 0, w, NULL, ws, err))) break;
+                double mono[OSDM_FILL_NMONO];
+                osdm_fill_monomials_at(&FP->g, x, mono);
+                for (int a = 0; a < nm; ++a)
+                    for (int b = 0; b < nm; ++b) N[a * nm + b] += r * mono[a] * mono[b];
+                for (int j = 0; j < P->ncv; ++j) {
+                    if (w[j] == 0) continue;
+                    int li = index_of(cl, ncl, t->cv[P->cv_off + j]);
+                    for (int a = 0; a < nm; ++a) R[a * ncl + li] += r * mono[a] * w[j];
+                }
+            }
+        }
+        if (st) break;
+        if (spd_solve(N, nm, R, ncl)) {
+            st = osdm_fail(err, OSDM_ERR_NUMERICAL, "fill of the cone at vertex %d: singular fitting system",
+                           cz->vertex);
+            break;
+        }
+        /* The spline has partition of unity on the ring, so the exact fit reproduces constants:
+         * sum_l C[m][l] = (m == 0). Remove the rounding of the normal equations from those sums. */
+        for (int a = 0; a < nm; ++a) {
+            double sum = 0;
+            for (int l = 0; l < ncl; ++l) sum += R[a * ncl + l];
+            const double corr = (sum - (a == 0)) / ncl;
+            for (int l = 0; l < ncl; ++l) R[a * ncl + l] -= corr;
+        }
+        t->nfills++;
+        /* each fill patch: its spline control points, then the fill's others */
+        for (int i = fp0; i < t->nfillpatches; ++i) {
+            osdm_fill_patch *FP = &t->fillpatch[i];
+            osdm_patch *P = &t->patch[FP->patch];
+            if (nmap + ncl > mapcap) {
+                while (nmap + ncl > mapcap) mapcap *= 2;
+                int *q = realloc(t->fill_map, sizeof(int) * (size_t)mapcap);
+                if (!q) {
+                    st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                    goto done;
+                }
+                t->fill_map = q;
+            }
+            FP->map_off = nmap;
+            int extra = 0;
+            for (int l = 0; l < ncl; ++l) {
+                int j = index_of(t->cv + P->cv_off, P->ncv, cl[l]);
+                t->fill_map[nmap + l] = j >= 0 ? j : P->ncv + extra++;
+            }
+            nmap += ncl;
+            P->fillp = i;
+            P->ncv_spline = P->ncv;
+            P->ncv += extra;
+        }
+    }
+    if (st) goto done;
+    /* move the fill patches' control point lists to the end of cv, extended */
+    {
+        int total = 0, add = 0;
+        for (int p = 0; p < t->npatches; ++p) total += t->patch[p].ncv_spline;
+        for (int i = 0; i < t->nfillpatches; ++i) add += t->patch[t->fillpatch[i].patch].ncv;
+        int *q = realloc(t->cv, sizeof(int) * (size_t)(total + add + 1));
+        if (!q) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            goto done;
+        }
+        t->cv = q;
+        int off = total;
+        for (int i = 0; i < t->nfillpatches; ++i) {
+            const osdm_fill_patch *FP = &t->fillpatch[i];
+            osdm_patch *P = &t->patch[FP->patch];
+            const osdm_fill *F = &t->fill[FP->fill];
+            memmove(t->cv + off, t->cv + P->cv_off, sizeof(int) * (size_t)P->ncv_spline);
+            for (int l = 0; l < F->ncp; ++l) t->cv[off + t->fill_map[FP->map_off + l]] = t->fill_cp[F->cp_off + l];
+            P->cv_off = off;
+            off += P->ncv;
+            if (P->ncv > t->max_cv) t->max_cv = P->ncv;
+        }
+        t->bytes += sizeof(int) * (size_t)(add + ncpall + nmap) + sizeof(double) * (size_t)ncoefall +
+                    sizeof(osdm_fill_patch) * (size_t)t->nfillpatches + sizeof(osdm_fill) * (size_t)t->nfills;
+    }
+done:
+    free(w);
+    free(N);
+    osdm_patch_ws_destroy(ws);
+    return st;
+}
+
 osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
                                     const osdm_controlnet *cn, const osdm_patch_options *opt,
                                     osdm_patch_table *out, osdm_error *err)
@@ -555,6 +816,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
     }
     for (int t = 0; t < nf; ++t) S.local[t] = -1;
     for (int v = 0; v < m->nv; ++v) S.vloc[v] = -1;
+    if ((st = osdm_cones_create(m, a, &out->cones, err))) goto done;
 
     /* 1. knot validity per face, evaluability */
 #ifdef _OPENMP
@@ -564,10 +826,12 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 64) num_threads(nt)
 #endif
-    for (int t = 0; t < nf; ++t) out->reason[t] = face_reason(m, a, knots_ok, t, &nring[t]);
+    for (int t = 0; t < nf; ++t) out->reason[t] = face_reason(m, a, &out->cones, knots_ok, t, &nring[t]);
 
     /* 2. charts: BFS-grown balls of evaluable faces, halved until their development is consistent */
-    for (int t = 0; t < nf; ++t) assigned[t] = out->reason[t] == OSDM_PATCH_OK ? -1 : -3;
+    /* (faces at a cone get their own development below: -4) */
+    for (int t = 0; t < nf; ++t)
+        assigned[t] = out->reason[t] != OSDM_PATCH_OK ? -3 : (osdm_cones_of_face(m, &out->cones, t, NULL, NULL) >= 0 ? -4 : -1);
     for (int seed = 0; seed < nf && st == OSDM_OK; ++seed) {
         if (assigned[seed] != -1) continue;
         for (int kk = K;;) {
@@ -584,7 +848,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                 }
             }
             chart_layout L;
-            int r = try_layout(m, a, k, bfs, len, &S, &L);
+            int r = try_layout(m, a, k, bfs, len, 1, &S, &L);
             if (r < 0) {
                 st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
                 break;
@@ -599,21 +863,35 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                 kk = len / 2;
                 continue;
             }
-            if (nlayouts == layout_cap) {
-                int ncap = layout_cap ? 2 * layout_cap : 64;
-                chart_layout *nl = realloc(layouts, sizeof *nl * (size_t)ncap);
-                if (!nl) {
-                    layout_free(&L);
-                    st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-                    break;
-                }
-                layouts = nl;
-                layout_cap = ncap;
+            if (push_layout(&layouts, &nlayouts, &layout_cap, &L)) {
+                st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                break;
             }
-            for (int i = 0; i < len; ++i) assigned[bfs[i]] = nlayouts;
-            layouts[nlayouts++] = L;
+            for (int i = 0; i < len; ++i) assigned[bfs[i]] = nlayouts - 1;
             break;
         }
+    }
+    /* faces at a cone: their sector ring, developed as it is */
+    for (int t = 0; t < nf && st == OSDM_OK; ++t) {
+        if (assigned[t] != -4) continue;
+        int ring[OSDM_PATCH_MAX_RING];
+        int nr = osdm_cones_face_ring(m, &out->cones, t, ring, OSDM_PATCH_MAX_RING);
+        chart_layout L;
+        int r = try_layout(m, a, k, ring, nr, 0, &S, &L);
+        if (r < 0) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            break;
+        }
+        if (r == 0) {
+            out->reason[t] = OSDM_PATCH_DEVELOPMENT;
+            assigned[t] = -3;
+            continue;
+        }
+        if (push_layout(&layouts, &nlayouts, &layout_cap, &L)) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            break;
+        }
+        assigned[t] = nlayouts - 1;
     }
     if (st) goto done;
 
@@ -708,6 +986,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             if (p < 0) continue;
             osdm_patch *P = &out->patch[p];
             P->face = t;
+            P->fillp = -1;
             P->chart = assigned[t];
             P->nring = nring[t];
             P->ring_off = off;
@@ -722,7 +1001,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             osdm_patch *P = &out->patch[p];
             const osdm_chart *ch = &out->chart[P->chart];
             int ring[OSDM_PATCH_MAX_RING];
-            osdm_atlas_face_ring(m, P->face, ring, OSDM_PATCH_MAX_RING);
+            osdm_cones_face_ring(m, &out->cones, P->face, ring, OSDM_PATCH_MAX_RING);
             int *rl = out->ring + P->ring_off;
             int bad = 0;
             for (int j = 0; j < P->nring; ++j) {
@@ -748,6 +1027,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                     map[j * nc + b] = (unsigned short)i;
                 }
             P->ncv = ncv;
+            P->ncv_spline = ncv;
             /* geometry */
             int lv[3];
             osdm_dms_face_verts(ch->dom, rl[0], lv);
@@ -839,6 +1119,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                      sizeof(int) * (size_t)(np ? out->patch[np - 1].cv_off + out->patch[np - 1].ncv : 0) +
                      nb * nc * nc * sizeof(double) + (size_t)nf * (sizeof(int) + 1);
     }
+    if ((st = build_fills(out, k, err))) goto done;
 done:
     if (layouts)
         for (int c = 0; c < nlayouts; ++c) layout_free(&layouts[c]);
@@ -922,12 +1203,12 @@ static void chart_to_uv(const double e[4], int nderiv, double *w, size_t stride,
     }
 }
 
-osdm_status osdm_patch_eval_basis(const osdm_patch_table *t, int p, double u, double v, int nderiv,
-                                  int force_full, double *w, int *fast, osdm_patch_ws *ws, osdm_error *err)
+/* The spline part of a patch's basis weights (the first ncv_spline entries of rows of stride ncv). */
+static osdm_status eval_basis_spline(const osdm_patch_table *t, int p, double u, double v, int nderiv,
+                                     int force_full, double *w, int *fast, osdm_patch_ws *ws, osdm_error *err)
 {
     const osdm_patch *P = &t->patch[p];
     const int nc = t->ncoef, ncv = P->ncv;
-    memset(w, 0, sizeof(double) * 6 * (size_t)ncv);
     if (!force_full && P->bez_off >= 0 && osdm_patch_in_core(t, p, u, v)) {
         double B[6 * PT_MAXC];
         bernstein_eval(t, u, v, nderiv, B);
@@ -955,8 +1236,53 @@ osdm_status osdm_patch_eval_basis(const osdm_patch_table *t, int p, double u, do
             int li = map[j * nc + b];
             for (int d = 0; d < rows; ++d) w[d * ncv + li] += val[d];
         }
-    chart_to_uv(P->e, nderiv, w, (size_t)ncv, ncv);
+    chart_to_uv(P->e, nderiv, w, (size_t)ncv, P->ncv_spline);
     if (fast) *fast = 0;
+    return OSDM_OK;
+}
+
+/* Region of (u, v) for a fill patch (osdm_fill_region), 0 for other patches; x receives the chart point. */
+static int fill_region(const osdm_patch_table *t, const osdm_patch *P, double u, double v, double x[2])
+{
+    const double l0 = 1.0 - u - v;
+    x[0] = l0 * P->q[0] + u * P->q[2] + v * P->q[4];
+    x[1] = l0 * P->q[1] + u * P->q[3] + v * P->q[5];
+    return P->fillp < 0 ? 0 : osdm_fill_region(&t->fillpatch[P->fillp].g, x);
+}
+
+osdm_status osdm_patch_eval_basis(const osdm_patch_table *t, int p, double u, double v, int nderiv,
+                                  int force_full, double *w, int *fast, osdm_patch_ws *ws, osdm_error *err)
+{
+    const osdm_patch *P = &t->patch[p];
+    const int ncv = P->ncv, rows = nderiv == 0 ? 1 : (nderiv == 1 ? 3 : 6);
+    memset(w, 0, sizeof(double) * 6 * (size_t)ncv);
+    double x[2];
+    const int region = fill_region(t, P, u, v, x);
+    if (fast) *fast = 0;
+    if (region != 2) {
+        osdm_status s = eval_basis_spline(t, p, u, v, nderiv, force_full, w, fast, ws, err);
+        if (s || region == 0) return s;
+    }
+    /* blend with the fill: w = f + b (J - f) per control point */
+    const osdm_fill_patch *FP = &t->fillpatch[P->fillp];
+    const osdm_fill *F = &t->fill[FP->fill];
+    const double *C = t->fill_coef + F->coef_off;
+    double b[6], mono[6 * OSDM_FILL_NMONO];
+    osdm_fill_jets(&FP->g, x, P->e, nderiv, b, mono);
+    for (int l = 0; l < F->ncp; ++l) {
+        double J[6] = {0, 0, 0, 0, 0, 0}, f[6] = {0, 0, 0, 0, 0, 0}, o[6];
+        for (int q = 0; q < OSDM_FILL_NMONO; ++q) {
+            double c = C[q * F->ncp + l];
+            for (int d = 0; d < rows; ++d) J[d] += c * mono[6 * q + d];
+        }
+        const int li = t->fill_map[FP->map_off + l];
+        for (int d = 0; d < rows; ++d) {
+            f[d] = w[d * ncv + li];
+            J[d] -= f[d];
+        }
+        osdm_jet_mul(b, J, nderiv, o);
+        for (int d = 0; d < rows; ++d) w[d * ncv + li] = f[d] + o[d];
+    }
     return OSDM_OK;
 }
 
@@ -976,9 +1302,9 @@ void osdm_patch_bezier_points(const osdm_patch_table *t, int p, const double *co
         }
 }
 
-osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
-                            const double *control, int ncomp, const double *bez, double *out, int *fast,
-                            osdm_patch_ws *ws, osdm_error *err)
+static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
+                               const double *control, int ncomp, const double *bez, double *out, int *fast,
+                               osdm_patch_ws *ws, osdm_error *err)
 {
     const osdm_patch *P = &t->patch[p];
     const int nc = t->ncoef;
@@ -1029,5 +1355,44 @@ osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v
     for (int c = 0; c < ncomp; ++c) out[c] += ref[c];
     chart_to_uv(P->e, nderiv, out, (size_t)ncomp, ncomp);
     if (fast) *fast = 0;
+    return OSDM_OK;
+}
+
+osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
+                            const double *control, int ncomp, const double *bez, double *out, int *fast,
+                            osdm_patch_ws *ws, osdm_error *err)
+{
+    const osdm_patch *P = &t->patch[p];
+    double x[2];
+    const int region = fill_region(t, P, u, v, x);
+    if (fast) *fast = 0;
+    if (region == 0) return eval_spline(t, p, u, v, nderiv, force_full, control, ncomp, bez, out, fast, ws, err);
+    const int rows = nderiv == 0 ? 1 : (nderiv == 1 ? 3 : 6);
+    memset(out, 0, sizeof(double) * 6 * (size_t)ncomp);
+    if (region == 1) {
+        osdm_status s = eval_spline(t, p, u, v, nderiv, force_full, control, ncomp, bez, out, fast, ws, err);
+        if (s) return s;
+    }
+    const osdm_fill_patch *FP = &t->fillpatch[P->fillp];
+    const osdm_fill *F = &t->fill[FP->fill];
+    const double *C = t->fill_coef + F->coef_off;
+    const int *cl = t->fill_cp + F->cp_off;
+    const double *ref = control + (size_t)t->cv[P->cv_off] * ncomp;
+    double b[6], mono[6 * OSDM_FILL_NMONO];
+    osdm_fill_jets(&FP->g, x, P->e, nderiv, b, mono);
+    for (int c = 0; c < ncomp; ++c) {
+        double J[6] = {ref[c], 0, 0, 0, 0, 0}, f[6] = {0, 0, 0, 0, 0, 0}, o[6];
+        for (int q = 0; q < OSDM_FILL_NMONO; ++q) {
+            double a = 0;
+            for (int l = 0; l < F->ncp; ++l) a += C[q * F->ncp + l] * (control[(size_t)cl[l] * ncomp + c] - ref[c]);
+            for (int d = 0; d < rows; ++d) J[d] += a * mono[6 * q + d];
+        }
+        for (int d = 0; d < rows; ++d) {
+            f[d] = out[d * ncomp + c];
+            J[d] -= f[d];
+        }
+        osdm_jet_mul(b, J, nderiv, o);
+        for (int d = 0; d < rows; ++d) out[d * ncomp + c] = f[d] + o[d];
+    }
     return OSDM_OK;
 }

@@ -5,10 +5,15 @@
  * that eval.c, the tests and the tools use.
  *
  * Evaluable face I: in the atlas domain, no corner a singular vertex (atlas
- * vertex_order != 0), every face of its ring (faces sharing a vertex with I,
- * osdm_atlas_face_ring) with a positively oriented frame and valid knots
- * (every area(Delta^J_beta) > 0), and the ring develops (osdm_atlas_develop)
- * with every vertex landing at one position.
+ * vertex_order != 0) other than one cone (fill.h), every face of its ring
+ * (faces sharing a vertex with I, osdm_atlas_face_ring, less the faces the
+ * sector rule drops around a cone corner: osdm_cones_face_ring) with a
+ * positively oriented frame and valid knots (every area(Delta^J_beta) > 0),
+ * and the ring develops (osdm_atlas_develop) with every vertex landing at one
+ * position. A face incident to a cone gets its own development (its sector
+ * ring) and is a fill patch once the cone's whole star is evaluable: the spline
+ * blended with the cone's fill polynomial (fill.h); otherwise it is not
+ * evaluable (OSDM_PATCH_NO_FILL).
  *
  * Charts. Developments are shared: evaluable faces are grouped into charts of
  * at most `chart_faces` faces (BFS-grown, deterministic), each chart developed
@@ -45,6 +50,7 @@
 #include "atlas.h"
 #include "controlnet.h"
 #include "dms.h"
+#include "fill.h"
 #include "forms.h"
 #include "knots.h"
 #include "osdm/osdm_spline.h"
@@ -58,7 +64,8 @@ typedef enum osdm_patch_reason {
     OSDM_PATCH_FLIPPED_RING = 3,    /* a ring face has a flipped frame */
     OSDM_PATCH_INVALID_KNOTS = 4,   /* a ring face has a degenerate or reversed Delta^J_beta */
     OSDM_PATCH_RING_LIMIT = 5,      /* more ring faces than OSDM_PATCH_MAX_RING */
-    OSDM_PATCH_DEVELOPMENT = 6      /* the ring does not develop into one consistent planar domain */
+    OSDM_PATCH_DEVELOPMENT = 6,     /* the ring does not develop into one consistent planar domain */
+    OSDM_PATCH_NO_FILL = 7          /* it touches a cone whose star could not all be made into patches */
 } osdm_patch_reason;
 
 /* One line of text for a reason ("a corner is a singular point", ...). */
@@ -86,7 +93,23 @@ typedef struct osdm_patch {
     double core_lo[3];      /* fast path iff lambda_k > core_lo[k] for k = 0..2 (lambda = (1-u-v, u, v)) */
     double core_ratio;      /* core / face, linear ratio (0: no core) */
     int bez_off;            /* bezier[bez_off ..]: ncoef x ncoef, Bezier point gamma = sum_beta S[gamma][beta] c^I_beta; -1: none */
+    int ncv_spline;         /* control points of the spline part: the first ncv_spline of cv (= ncv without a fill) */
+    int fillp;              /* fill patch index (fillpatch[]), -1: an ordinary patch */
 } osdm_patch;
+
+/* A fill patch: a face incident to a cone, evaluated as the blend of fill.h. */
+typedef struct osdm_fill_patch {
+    int patch, fill;
+    int map_off;            /* fill_map[map_off + l]: the patch-local index of the fill's control point l */
+    osdm_fill_geom g;       /* in the patch's chart frame */
+} osdm_fill_patch;
+
+/* The fill of one cone's singular disk. */
+typedef struct osdm_fill {
+    int cone;
+    int ncp, cp_off;        /* fill_cp[cp_off ..]: its control points */
+    int coef_off;           /* fill_coef[coef_off + m * ncp + l]: monomial m's coefficient on control point l */
+} osdm_fill;
 
 typedef struct osdm_patch_options {
     int chart_faces;        /* <= 0: OSDM_PATCH_DEFAULT_CHART_FACES */
@@ -105,6 +128,12 @@ typedef struct osdm_patch_table {
     int *cv;
     double *bezier;
     int max_ring, max_cv;
+    osdm_cones cones;
+    int nfills, nfillpatches;
+    osdm_fill *fill;
+    osdm_fill_patch *fillpatch;
+    int *fill_cp, *fill_map;
+    double *fill_coef;
     double area, core_area; /* over patches, in the atlas metric */
     size_t graph_bytes, bytes;
     size_t workspace_bytes; /* one thread's scratch once it has touched every chart */

@@ -106,6 +106,21 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     if ((st = osdm_holomorphic_compute(mesh, &s->hb, &ho, &s->h, err))) goto fail;
     double t2 = now_s();
     if ((st = osdm_atlas_from_holomorphic(mesh, &s->h, &s->at, err))) goto fail;
+    {
+        int *sv = malloc(sizeof(int) * (size_t)(2 * s->h.nsing + 1));
+        if (!sv) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            goto fail;
+        }
+        for (int i = 0; i < s->h.nsing; ++i) {
+            sv[i] = s->h.sing[i].vertex;
+            sv[s->h.nsing + i] = s->h.sing[i].order;
+        }
+        st = osdm_atlas_regularize_singular(mesh, &s->at, sv, sv + s->h.nsing, s->h.nsing, NULL, err);
+        for (int i = 0; i < s->h.nsing; ++i) s->h.sing[i].vertex = sv[i]; /* where the cone went */
+        free(sv);
+        if (st) goto fail;
+    }
     double t3 = now_s();
     if ((st = osdm_knots_create(mesh, &s->at, o.degree, o.knot_fraction, NULL, &s->kn, err))) goto fail;
     double t4 = now_s();
@@ -131,7 +146,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     in->degree = s->degree;
     in->control_points = s->cn.ncp;
     in->patches = s->pt.npatches;
-    in->fill_patches = 0;
+    in->fill_patches = s->pt.nfillpatches;
     in->max_patch_size = s->pt.max_cv;
     in->knot_min_margin = s->kn.min_margin;
     in->knot_violations = s->kn.violations;
@@ -189,6 +204,12 @@ osdm_status osdm_spline_control_values(const osdm_spline *s, const double *base,
         }
     }
     return OSDM_OK;
+}
+
+int osdm_spline_patch_type(const osdm_spline *s, int face)
+{
+    if (!osdm_spline_face_evaluable(s, face)) return -1;
+    return s->pt.patch[s->pt.patch_of_face[face]].fillp >= 0 ? OSDM_PATCH_FILL : OSDM_PATCH_SPLINE;
 }
 
 int osdm_spline_patch_vertices(const osdm_spline *s, int face, const int **cvs)

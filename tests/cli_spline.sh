@@ -112,15 +112,28 @@ grep -q 'property float nx' "$T/t.ply" || fail "tessellate PLY: no normals"
 w=$(watertight "$T/t.ply") || fail "tessellate PLY not watertight: $w"
 set -- $w
 [ "$4" -eq 0 ] && [ "$3" -eq 256 ] || fail "tessellate PLY: $w"
-# genus 2: faces around the singular points are not filled yet -> numerical failure, one line
+# genus 2: every face evaluable (singular disks filled): the tessellation is watertight, chi = -2
 if [ -f "$MESHES/eight.off" ]; then
-    expect 3 "$OSDM" tessellate "$MESHES/eight.off" --rate 2 -o "$T/e.obj"
-    [ "$(wc -l <"$T/err")" -eq 1 ] || fail "tessellate eight.off: one-line error expected"
-    grep -q 'not evaluable' "$T/err" || fail "tessellate eight.off: message"
+    expect 0 "$OSDM" info "$MESHES/eight.off" --json
+    tr -d ' \t\n' <"$T/out" >"$T/info"
+    grep -q '"fill_patches":12' "$T/info" || fail "info eight.off: fill patches: $(cat "$T/info")"
+    a=$(sed -n 's/.*"singular_area_fraction":\([0-9.e-]*\).*/\1/p' "$T/info")
+    awk -v a="$a" 'BEGIN { exit !(a > 0 && a < 0.01) }' || fail "info eight.off: singular_area_fraction $a"
+    expect 0 "$OSDM" tessellate "$MESHES/eight.off" --rate 2 -o "$T/e.ply"
+    w=$(watertight "$T/e.ply") || fail "tessellate eight.off not watertight: $w"
+    set -- $w
+    [ "$4" -eq -2 ] || fail "tessellate eight.off: Euler characteristic: $w"
+fi
+# genus 3: singular points the fills do not handle yet (zeros inside flipped faces) leave faces
+# not evaluable -> numerical failure, one line
+if [ -f "$MESHES/3holes.off" ]; then
+    expect 3 "$OSDM" tessellate "$MESHES/3holes.off" --rate 1 -o "$T/h.obj"
+    [ "$(wc -l <"$T/err")" -eq 1 ] || fail "tessellate 3holes.off: one-line error expected"
+    grep -q 'not evaluable' "$T/err" || fail "tessellate 3holes.off: message"
     # and eval on such a face
     face=$(sed -n 's/.*face \([0-9]*\) is not evaluable.*/\1/p' "$T/err")
     printf '%s 0.3 0.3\n' "$face" >"$T/sing"
-    expect 3 "$OSDM" eval "$MESHES/eight.off" --coords "$T/sing"
+    expect 3 "$OSDM" eval "$MESHES/3holes.off" --coords "$T/sing"
     [ "$(wc -l <"$T/err")" -eq 1 ] || fail "eval on a singular face: one-line error expected"
 fi
 expect 1 "$OSDM" tessellate "$T/torus.obj" --rate 2 -o "$T/t.stl"

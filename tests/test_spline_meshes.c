@@ -213,24 +213,28 @@ static void test_chart_independence(void **state)
     }
 }
 
-/* Genus 2: faces touching singular points are not patches; evaluating them gives NaN and
- * OSDM_ERR_NOT_EVALUABLE naming the first, while the other points are evaluated. The
- * evaluable faces keep partition of unity. */
+/* Genus 3: faces touching singular points that are not clean cones (zeros inside flipped
+ * faces the layout could not clean, fill.h / singular_layout.c) are not patches; evaluating
+ * them gives NaN and OSDM_ERR_NOT_EVALUABLE naming the first, while the other points are
+ * evaluated. The evaluable faces, fill patches included, keep partition of unity. */
 static void test_singular_faces(void **state)
 {
     (void)state;
-    osdm_mesh *m = st_load_shared("eight.off");
+    osdm_mesh *m = st_load_shared("3holes.off");
     assert_non_null(m);
     st_spline c;
     assert_int_equal(st_build(&c, m, 3, 0), 0);
-    check_built_net(&c, "eight.off", 3);
+    check_built_net(&c, "3holes.off", 3);
     const osdm_spline *s = c.s;
     const osdm_atlas *a = osdm_spline_atlas(s);
     int nbad = 0, first_bad = -1, first_good = -1;
     for (int t = 0; t < m->nf; ++t) {
         int ev = osdm_spline_face_evaluable(s, t);
         int singular_corner = 0;
-        for (int k = 0; k < 3; ++k) singular_corner |= a->vertex_order[m->tri[3 * t + k]] != 0;
+        for (int k = 0; k < 3; ++k) {
+            int v = m->tri[3 * t + k];
+            singular_corner |= a->vertex_order[v] != 0 && c.pt->cones.cone_of_vertex[v] < 0;
+        }
         if (singular_corner) assert_false(ev);
         if (!ev) {
             ++nbad;

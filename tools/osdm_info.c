@@ -100,6 +100,13 @@ int cmd_info(int argc, char **argv)
     memset(&si, 0, sizeof si);
     si.degree = co.degree;
     if (sp) osdm_spline_get_info(sp, &si);
+    double singular_area = 0;
+    if (sp && osdm_spline_singular_area_fraction(sp, &singular_area, &err)) {
+        osdm_spline_destroy(sp);
+        osdm_homology_free(&hb);
+        osdm_mesh_destroy(m);
+        return cli_fail(&err);
+    }
 
     osdm_component_info tot = osdm_mesh_totals(m);
     cJSON *o = cJSON_CreateObject();
@@ -133,6 +140,7 @@ int cmd_info(int argc, char **argv)
     cJSON_AddNumberToObject(o, "control_points", si.control_points);
     cJSON_AddNumberToObject(o, "patches", si.patches);
     cJSON_AddNumberToObject(o, "fill_patches", si.fill_patches);
+    if (have_forms) cJSON_AddNumberToObject(o, "singular_area_fraction", singular_area);
     if (have_forms) {
         cJSON *kn = cJSON_AddObjectToObject(o, "knots");
         cJSON_AddNumberToObject(kn, "min_margin", si.knot_min_margin);
@@ -173,10 +181,12 @@ int cmd_info(int argc, char **argv)
             printf("atlas: holomorphic  singular points: %d (order sum %d)  flipped faces: %d\n",
                    cJSON_GetArraySize(sp), cJSON_GetObjectItem(o, "singular_order_sum")->valueint,
                    cJSON_GetObjectItem(o, "flipped_faces")->valueint);
-            printf("spline: degree %d  control points %d  patches %d of %d faces  fill patches %d\n"
+            printf("spline: degree %d  control points %d  patches %d of %d faces  fill patches %d "
+                   "(singular area %.3f %%)\n"
                    "knots: min margin %.3g  violations %d  fraction %g;  core (fast path) %.1f %% of the area, "
                    "memory %.1f KB per patch\n",
-                   si.degree, si.control_points, si.patches, tot.faces, si.fill_patches, si.knot_min_margin,
+                   si.degree, si.control_points, si.patches, tot.faces, si.fill_patches, 100 * singular_area,
+                   si.knot_min_margin,
                    si.knot_violations, si.knot_fraction, 100 * si.core_area_fraction,
                    si.patches ? si.memory_bytes / 1e3 / si.patches : 0.0);
         } else {

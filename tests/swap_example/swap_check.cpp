@@ -68,7 +68,7 @@ int main(int argc, char **argv)
     int rate = std::atoi(argv[4]);
     int failures = 0;
     std::printf("P / D (Du, Dv) columns: max distances within the osd_manifold build and to the C core; loop:\n"
-                "spline vs Loop at the same (face, u, v), max away from / next to the uncovered (singular) faces,\n"
+                "spline vs Loop at the same (face, u, v), max away from / next to the uncovered or filled (singular) faces,\n"
                 "RMS over all. All relative to the bounding-box diagonal.\n");
     std::printf("%-16s %6s %9s %9s %9s %9s %9s %9s %9s %9s\n", "mesh", "points", "P far-osd", "P far-bfr",
                 "D far-osd", "P core", "D core", "loop max", "near sing", "loop rms");
@@ -156,14 +156,14 @@ int main(int argc, char **argv)
             vsCore /= diag;
             vsCoreD /= diag;
         }
-        // Faces next to the spline's uncovered faces (singular neighbourhoods).
+        // Faces next to the spline's uncovered faces and singular-disk fills (singular neighbourhoods).
         int ntri = osdm_mesh_num_triangles(om);
         int const *tri = osdm_mesh_triangles(om);
         std::vector<char> rimVertex((size_t)osdm_mesh_num_vertices(om), 0), nearSingular((size_t)ntri, 0);
         int uncovered = 0;
         for (int f = 0; f < ntri; ++f)
-            if (!osdm_spline_face_evaluable(sp, f)) {
-                ++uncovered;
+            if (osdm_spline_patch_type(sp, f) != OSDM_PATCH_SPLINE) {
+                uncovered += !osdm_spline_face_evaluable(sp, f);
                 for (int k = 0; k < 3; ++k) rimVertex[(size_t)tri[3 * f + k]] = 1;
             }
         for (int f = 0; f < ntri; ++f)

@@ -83,6 +83,12 @@ osdm_status osdm_spline_control_values(const osdm_spline *s, const double *base,
 /* The patch of a face: its control points (indices into the control net); the
  * count is the patch's true size. Returns 0 for a non-evaluable face. */
 int osdm_spline_patch_vertices(const osdm_spline *s, int face, const int **cvs);
+/* Patch type of a face: OSDM_PATCH_SPLINE (the manifold spline), OSDM_PATCH_FILL
+ * (a face at a singular point: the spline blended with the singular disk's fill,
+ * core/fill.h), or -1 for a non-evaluable face. */
+#define OSDM_PATCH_SPLINE 0
+#define OSDM_PATCH_FILL 1
+int osdm_spline_patch_type(const osdm_spline *s, int face);
 /* Largest patch size over all faces (for sizing weight arrays). */
 int osdm_spline_max_patch_size(const osdm_spline *s);
 /* 1 if (u, v) of the face is evaluated by the core fast path (one Bezier
@@ -119,6 +125,11 @@ typedef struct osdm_spline_singular_point {
 
 int osdm_spline_num_singular_points(const osdm_spline *s);
 osdm_spline_singular_point osdm_spline_singular_point_at(const osdm_spline *s, int i);
+
+/* Share of the surface area (measured on the spline of the mesh's own positions)
+ * inside the singular disks (the fills' radius r2, see core/fill.h). Costs a few
+ * evaluations per face. 0 for a mesh without positions. */
+osdm_status osdm_spline_singular_area_fraction(const osdm_spline *s, double *fraction, osdm_error *err);
 
 /* Figures for `osdm info`. */
 typedef struct osdm_spline_info {

@@ -1,0 +1,256 @@
+/* test_spline_fill.c: singular regions (issue 5, DESIGN 4.5 and 4.9) on the
+ * closed dev meshes of genus 2 and 4 (3holes.off: no singular point is a
+ * clean cone yet): every point of every evaluable face evaluates to finite
+ * values (eight.off: every face); partition of unity of the fill patches' basis; the fill's
+ * rim (r = r2, where the blend starts, and r = r1, where the spline stops)
+ * crossed with one-sided limits: position gap / diagonal and normal jump;
+ * the star's edges inside the fill; no curvature spike (max |H| in and near
+ * the fills against the 95th percentile of |H| over the surface: reported, not
+ * met yet); and the share of area inside the fills. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "spline_testutil.h"
+
+static int finite_eval(const double e[18])
+{
+    for (int i = 0; i < 18; ++i)
+        if (!isfinite(e[i])) return 0;
+    return 1;
+}
+
+/* |H| of an evaluation, relative to nothing (absolute, 1 / length). */
+static double abs_mean_curvature(const double e[18])
+{
+    double n[3], H, K;
+    st_curvature(e, n, &H, &K);
+    return fabs(H);
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Chart point of fill patch fp at distance r and angle phi (from the edge z -> next corner). */
+static void fill_point(const osdm_fill_patch *FP, double r, double phi, double x[2])
+{
+    double c = cos(phi), s = sin(phi);
+    x[0] = FP->g.z[0] + r * (FP->g.ea[0] * c - FP->g.ea[1] * s);
+    x[1] = FP->g.z[1] + r * (FP->g.ea[0] * s + FP->g.ea[1] * c);
+}
+
+static void chart_uv(const osdm_patch *P, const double x[2], double *u, double *v)
+{
+    const double *q = P->q;
+    double ax = q[2] - q[0], ay = q[3] - q[1], bx = q[4] - q[0], by = q[5] - q[1];
+    double det = ax * by - ay * bx, dx = x[0] - q[0], dy = x[1] - q[1];
+    *u = (dx * by - dy * bx) / det;
+    *v = (ax * dy - ay * dx) / det;
+}
+
+/* Evaluation of the patch at a chart point. */
+static void eval_chart(st_spline *c, const osdm_patch *P, const double x[2], double e[18])
+{
+    double u, v;
+    chart_uv(P, x, &u, &v);
+    assert_int_equal(st_eval(c, P->face, u, v, 0, e), 0);
+}
+
+typedef struct fill_figures {
+    double pu, pu_d;            /* max |sum w - 1|, max |sum Dw| / sum |Dw| */
+    double rim_pos, rim_normal; /* across r = r1 and r = r2: limit gap / diagonal, normal jump */
+    double edge_pos, edge_normal; /* across the star's edges inside the fill */
+    double h_fill, h95;         /* max |H| in and near the fills (r < 1.5 r2), 95th percentile over the surface */
+    double area;                /* singular_area_fraction */
+    int nfills, nonfinite, unevaluable;
+} fill_figures;
+
+/* Radial one-sided limit at chart point z + r (cos, sin)(phi) from inside (sgn -1) or outside (+1). */
+static void radial_limit(st_spline *c, const osdm_fill_patch *FP, const osdm_patch *P, double r, double phi, int sgn,
+                         double pos[3], double nrm[3])
+{
+    double e1[18], e2[18], x[2], n1[3], n2[3], H, K, eps = 1e-6 * r;
+    fill_point(FP, r + sgn * eps, phi, x);
+    eval_chart(c, P, x, e1);
+    fill_point(FP, r + 2 * sgn * eps, phi, x);
+    eval_chart(c, P, x, e2);
+    st_curvature(e1, n1, &H, &K);
+    st_curvature(e2, n2, &H, &K);
+    double ln = 0;
+    for (int k = 0; k < 3; ++k) {
+        pos[k] = 2 * e1[k] - e2[k];
+        nrm[k] = 2 * n1[k] - n2[k];
+        ln += nrm[k] * nrm[k];
+    }
+    for (int k = 0; k < 3; ++k) nrm[k] /= sqrt(ln);
+}
+
+static void measure(const char *name, fill_figures *F)
+{
+    memset(F, 0, sizeof *F);
+    osdm_mesh *m = st_load_shared(name);
+    assert_non_null(m);
+    st_spline c;
+    assert_int_equal(st_build(&c, m, 3, 0), 0);
+    const osdm_patch_table *pt = c.pt;
+    F->nfills = pt->nfills;
+    st_rng rng = {77};
+    /* every face: random points and the corners, finite; |H| distribution */
+    const int per = 6;
+    double *hs = malloc(sizeof(double) * (size_t)m->nf * per);
+    int nh = 0;
+    for (int f = 0; f < m->nf; ++f) {
+        F->unevaluable += pt->patch_of_face[f] < 0;
+        if (pt->patch_of_face[f] < 0) continue;
+        double e[18];
+        static const double corner[3][2] = {{0, 0}, {1, 0}, {0, 1}};
+        for (int i = 0; i < 3; ++i) {
+            assert_int_equal(st_eval(&c, f, corner[i][0], corner[i][1], 0, e), 0);
+            F->nonfinite += !finite_eval(e);
+        }
+        for (int i = 0; i < per; ++i) {
+            double u, v;
+            st_rnd_uv(&rng, 0, &u, &v);
+            assert_int_equal(st_eval(&c, f, u, v, 0, e), 0);
+            F->nonfinite += !finite_eval(e);
+            hs[nh++] = abs_mean_curvature(e);
+        }
+    }
+    qsort(hs, (size_t)nh, sizeof *hs, cmp_d);
+    F->h95 = hs[(int)(0.95 * (nh - 1))];
+    free(hs);
+
+    double *w = malloc(sizeof(double) * 6 * (size_t)pt->max_cv);
+    osdm_error err;
+    for (int i = 0; i < pt->nfillpatches; ++i) {
+        const osdm_fill_patch *FP = &pt->fillpatch[i];
+        const osdm_patch *P = &pt->patch[FP->patch];
+        const osdm_cone *cz = &pt->cones.cone[pt->fill[FP->fill].cone];
+        int si = 0;
+        while (pt->cones.face[cz->off + si] != P->face) ++si;
+        const double alpha = pt->cones.alpha[cz->off + si];
+        /* partition of unity and |H| on a polar grid out to 1.5 r2 */
+        for (int ir = 0; ir <= 30; ++ir) {
+            double r = 1.5 * FP->g.r2 * ir / 30.0;
+            for (int ia = 0; ia <= 8; ++ia) {
+                double x[2], u, v, e[18];
+                fill_point(FP, r, alpha * (0.02 + 0.96 * ia / 8.0), x);
+                chart_uv(P, x, &u, &v);
+                if (u < 0 || v < 0 || u + v > 1) continue; /* beyond the face */
+                assert_int_equal(osdm_patch_eval_basis(pt, FP->patch, u, v, 2, 0, w, NULL, c.ws, &err), OSDM_OK);
+                double sum[6] = {0, 0, 0, 0, 0, 0}, abs[6] = {0, 0, 0, 0, 0, 0};
+                for (int d = 0; d < 6; ++d)
+                    for (int j = 0; j < P->ncv; ++j) {
+                        sum[d] += w[d * P->ncv + j];
+                        abs[d] += fabs(w[d * P->ncv + j]);
+                    }
+                F->pu = fmax(F->pu, fabs(sum[0] - 1));
+                for (int d = 1; d < 6; ++d) F->pu_d = fmax(F->pu_d, fabs(sum[d]) / abs[d]);
+                assert_int_equal(st_eval(&c, P->face, u, v, 0, e), 0);
+                F->nonfinite += !finite_eval(e);
+                if (r > 0) F->h_fill = fmax(F->h_fill, abs_mean_curvature(e));
+            }
+        }
+        /* the rims r1 and r2, radially */
+        for (int ia = 0; ia < 6; ++ia) {
+            double phi = alpha * (0.05 + 0.9 * ia / 5.0);
+            const double radii[2] = {FP->g.r1, FP->g.r2};
+            for (int k = 0; k < 2; ++k) {
+                double pa[3], na[3], pb[3], nb[3];
+                radial_limit(&c, FP, P, radii[k], phi, -1, pa, na);
+                radial_limit(&c, FP, P, radii[k], phi, +1, pb, nb);
+                double d[3] = {pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
+                F->rim_pos = fmax(F->rim_pos, st_norm(d) / c.diag);
+                F->rim_normal = fmax(F->rim_normal, st_angle(na, nb));
+            }
+        }
+        /* the edge z -> next corner, shared with the previous star face, inside the fill */
+        const int sp = (si + cz->nfaces - 1) % cz->nfaces;
+        const int fprev = pt->cones.face[cz->off + sp];
+        const osdm_patch *Q = &pt->patch[pt->patch_of_face[fprev]];
+        const osdm_fill_patch *FQ = &pt->fillpatch[Q->fillp];
+        const double aprev = pt->cones.alpha[cz->off + sp];
+        for (int ir = 1; ir <= 8; ++ir) {
+            double r = 1.2 * FP->g.r2 * ir / 8.0, eps = 1e-6 * r;
+            double e1[18], e2[18], g1[18], g2[18], x[2], n1[3], n2[3], m1[3], m2[3], H, K;
+            fill_point(FP, r, eps / r, x);
+            eval_chart(&c, P, x, e1);
+            fill_point(FP, r, 2 * eps / r, x);
+            eval_chart(&c, P, x, e2);
+            fill_point(FQ, r, aprev - eps / r, x);
+            eval_chart(&c, Q, x, g1);
+            fill_point(FQ, r, aprev - 2 * eps / r, x);
+            eval_chart(&c, Q, x, g2);
+            st_curvature(e1, n1, &H, &K);
+            st_curvature(e2, n2, &H, &K);
+            st_curvature(g1, m1, &H, &K);
+            st_curvature(g2, m2, &H, &K);
+            double pa[3], pb[3], na[3], nb[3];
+            for (int k = 0; k < 3; ++k) {
+                pa[k] = 2 * e1[k] - e2[k];
+                pb[k] = 2 * g1[k] - g2[k];
+                na[k] = 2 * n1[k] - n2[k];
+                nb[k] = 2 * m1[k] - m2[k];
+            }
+            double d[3] = {pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
+            F->edge_pos = fmax(F->edge_pos, st_norm(d) / c.diag);
+            F->edge_normal = fmax(F->edge_normal, st_angle(na, nb));
+        }
+    }
+    free(w);
+    assert_int_equal(osdm_spline_singular_area_fraction(c.s, &F->area, &err), OSDM_OK);
+    print_message("%s: %d fills, %d faces not evaluable; PU %.1e (derivatives %.1e); rim: gap %.1e diag, normal "
+                  "%.1e rad; star edges: gap %.1e, normal %.1e; singular area %.3f %%\n",
+                  name, F->nfills, F->unevaluable, F->pu, F->pu_d, F->rim_pos, F->rim_normal, F->edge_pos,
+                  F->edge_normal, 100 * F->area);
+    /* Issue 5 asks for max |H| <= 3 x p95; the fills do not meet it yet (see fill.h). Reported,
+     * not asserted, so that the figure is visible in every run. */
+    print_message("%s: NOT MET (issue 5 open): max |H| in and near the fills %.3g = %.0f x the surface's p95 %.3g\n",
+                  name, F->h_fill, F->h_fill / F->h95, F->h95);
+    st_free(&c);
+    osdm_mesh_destroy(m);
+}
+
+static void check(const char *name, int min_fills, int all_evaluable)
+{
+    fill_figures F;
+    measure(name, &F);
+    assert_true(F.nfills >= min_fills);
+    if (all_evaluable) assert_int_equal(F.unevaluable, 0);
+    assert_int_equal(F.nonfinite, 0);
+    assert_true(F.pu <= 1e-12);
+    assert_true(F.pu_d <= 1e-10);
+    assert_true(F.rim_pos <= 1e-9);
+    assert_true(F.rim_normal <= 1e-6);
+    assert_true(F.edge_pos <= 1e-9);
+    assert_true(F.edge_normal <= 1e-6);
+    assert_true(F.area <= 0.01);
+}
+
+/* genus 2: both zeros are clean cones after the layout; every face evaluates */
+static void test_eight(void **s)
+{
+    (void)s;
+    check("eight.off", 2, 1);
+}
+/* genus 4: two of the six singular points become fills; the others (zeros inside flipped
+ * faces) are not cleaned yet and their faces stay not evaluable */
+static void test_fertility(void **s)
+{
+    (void)s;
+    check("fertility.off", 2, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_eight),
+        cmocka_unit_test(test_fertility),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
