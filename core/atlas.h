@@ -53,8 +53,8 @@ void osdm_atlas_free(osdm_atlas *a);
 /* Lays the neighbourhood of each singular point (vertex[i], order[i] >= 1) of a
  * translation atlas out again as one clean cone of angle 2 pi (order + 1) at that
  * vertex or a neighbour (singular_layout.c; vertex[i] is updated to the cone's
- * vertex): no flipped faces, no other singular vertex, angles at the cone
- * following the mesh's. Points where that fails are left as they were.
+ * vertex): no flipped faces, no other singular vertex, the cone's neighbours
+ * evenly around it. Points where that fails are left as they were.
  * *regularized (may be NULL): how many were laid out. */
 osdm_status osdm_atlas_regularize_singular(const osdm_mesh *m, osdm_atlas *a, int *vertex, const int *order,
                                            int n, int *regularized, osdm_error *err);

@@ -12,11 +12,18 @@
  * winds k + 1 times (w_z itself, or for a zero inside a flipped face that
  * face's centroid), and in the uniformising coordinate
  * zeta = (w - c)^(1/(k+1)), in which D is an ordinary planar disk, the interior
- * vertices are placed by a mean-value (Floater) embedding with z pinned at 0;
- * then w = c + zeta^(k+1). The result is a flat metric on D with one cone of
- * angle 2 pi (k + 1) at z, every face positively oriented, and angles at z that
- * follow the mesh's. Checked and skipped (left as it was) when D is not a disk,
- * the boundary does not wind k + 1 times around w_z, or a face would flip. */
+ * vertices are placed by a mean-value (Floater) embedding with z pinned at 0,
+ * then z's neighbours are spread evenly around it (their mean radius and mean
+ * rotation kept) and the rest embedded again; then w = c + zeta^(k+1). (The
+ * holomorphic atlas multiplies the angles at a zero by k + 1: uneven mesh
+ * angles there become slivers, a 87-degree face turning into 174 degrees, which
+ * made z's knot cloud tiny and its star's spline folded.) The cone goes to the
+ * singular point's vertex or a neighbour, the first whose valence keeps every
+ * angle at the cone below pi and whose layout succeeds. The result is a flat
+ * metric on D with one cone of angle 2 pi (k + 1) at z and every face
+ * positively oriented. Checked and skipped (left as it was) when D is not a
+ * disk, the boundary does not wind k + 1 times around c, D holds another
+ * singular point's vertex, or a face would flip. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
@@ -48,18 +55,51 @@ typedef struct sl_work {
     unsigned char *cone; /* nv: a singular point's vertex (another point's disk must not take it) */
 } sl_work;
 
-/* Largest angle a cone of order k at v would get: its 3-D angles scaled to total 2 pi (k + 1). */
+/* Largest angle a cone of order k at v gets (its neighbours go evenly around it): 2 pi (k + 1) / valence. */
 static double predicted_max_angle(const osdm_mesh *m, int v, int k)
 {
-    int h0 = m->vert_he[v], h = h0;
-    double sum = 0, mx = 0;
+    int h0 = m->vert_he[v], h = h0, d = 0;
     do {
-        double t = 2 * atan(half_tan(m, v, osdm_he_dest(m, h), m->tri[osdm_he_prev(h)]));
-        sum += t;
-        mx = fmax(mx, t);
+        ++d;
         h = osdm_he_rotate_ccw(m, h);
     } while (h >= 0 && h != h0);
-    return h < 0 ? INFINITY : mx * 2 * SL_PI * (k + 1) / sum;
+    return h < 0 ? INFINITY : 2 * SL_PI * (k + 1) / d;
+}
+
+/* Gauss-Seidel on the mean-value (Floater) weights of the 3-D mesh for the vertices of D that are
+ * neither fixed (W->bnd) nor the cone (lz). */
+static void mean_value_solve(const osdm_mesh *m, sl_work *W, int nvl, int lz, double scale)
+{
+    for (int it = 0; it < 20000; ++it) {
+        double change = 0;
+        for (int i = 0; i < nvl; ++i) {
+            if (W->bnd[i] || i == lz) continue;
+            int v = W->verts[i], g0 = m->vert_he[v], g = g0;
+            double complex acc = 0;
+            double ws = 0;
+            do {
+                int b = osdm_he_dest(m, g);
+                int hp = osdm_he_prev(g);              /* b's previous: the face of g is (v, b, c) */
+                int cc = m->tri[hp];
+                int gt = m->twin[g];                    /* the other face (b, v, d) */
+                int dd = m->tri[osdm_he_prev(gt)];
+                double len = 1;
+                if (m->pos) {
+                    const double *x = m->pos + 3 * v, *y = m->pos + 3 * b;
+                    len = sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) +
+                               (x[2] - y[2]) * (x[2] - y[2]));
+                }
+                double wgt = (half_tan(m, v, b, cc) + half_tan(m, v, dd, b)) / len;
+                acc += wgt * W->zeta[W->vlocal[b]];
+                ws += wgt;
+                g = osdm_he_rotate_ccw(m, g);
+            } while (g != g0);
+            double complex nz = acc / ws;
+            change = fmax(change, cabs(nz - W->zeta[i]));
+            W->zeta[i] = nz;
+        }
+        if (change <= 1e-15 * scale) break;
+    }
 }
 
 /* One singular point: the disk around `center`, the cone at z (center or a neighbour);
@@ -221,35 +261,40 @@ static int relayout(const osdm_mesh *m, osdm_atlas *a, int center, int z, int k,
             if (!W->bnd[i]) W->zeta[i] = 0;
             else scale = fmax(scale, cabs(W->zeta[i]));
         }
-        for (int it = 0; it < 20000; ++it) {
-            double change = 0;
-            for (int i = 0; i < nvl; ++i) {
-                if (W->bnd[i] || i == lz) continue;
-                int v = W->verts[i], g0 = m->vert_he[v], g = g0;
-                double complex acc = 0;
-                double ws = 0;
-                do {
-                    int b = osdm_he_dest(m, g);
-                    int hp = osdm_he_prev(g);              /* b's previous: the face of g is (v, b, c) */
-                    int cc = m->tri[hp];
-                    int gt = m->twin[g];                    /* the other face (b, v, d) */
-                    int dd = m->tri[osdm_he_prev(gt)];
-                    double len = 1;
-                    if (m->pos) {
-                        const double *x = m->pos + 3 * v, *y = m->pos + 3 * b;
-                        len = sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) +
-                                   (x[2] - y[2]) * (x[2] - y[2]));
-                    }
-                    double wgt = (half_tan(m, v, b, cc) + half_tan(m, v, dd, b)) / len;
-                    acc += wgt * W->zeta[W->vlocal[b]];
-                    ws += wgt;
-                    g = osdm_he_rotate_ccw(m, g);
-                } while (g != g0);
-                double complex nz = acc / ws;
-                change = fmax(change, cabs(nz - W->zeta[i]));
-                W->zeta[i] = nz;
-            }
-            if (change <= 1e-15 * scale) break;
+        mean_value_solve(m, W, nvl, lz, scale);
+        /* the cone's neighbours evenly around it (same mean radius and mean rotation): the
+         * holomorphic atlas multiplies the angles at the cone by k + 1, so uneven mesh angles
+         * there turn into slivers (a 87-degree face becomes 174 degrees for k = 1) */
+        {
+            int g0 = m->vert_he[z], g = g0, d = 0;
+            double R = 0, sc = 0, ss = 0;
+            do {
+                ++d;
+                g = osdm_he_rotate_ccw(m, g);
+            } while (g != g0);
+            int j = 0;
+            do {
+                double complex q = W->zeta[W->vlocal[osdm_he_dest(m, g)]];
+                R += cabs(q) / d;
+                double ph = carg(q * cexp(-I * 2 * SL_PI * j / d));
+                sc += cos(ph);
+                ss += sin(ph);
+                ++j;
+                g = osdm_he_rotate_ccw(m, g);
+            } while (g != g0);
+            const double ph0 = atan2(ss, sc);
+            j = 0;
+            do {
+                int lv = W->vlocal[osdm_he_dest(m, g)];
+                if (W->bnd[lv]) ok = 0;
+                W->zeta[lv] = R * cexp(I * (ph0 + 2 * SL_PI * j / d));
+                W->bnd[lv] = 2;
+                ++j;
+                g = osdm_he_rotate_ccw(m, g);
+            } while (g != g0);
+            mean_value_solve(m, W, nvl, lz, scale);
+            for (int i = 0; i < nvl; ++i)
+                if (W->bnd[i] == 2) W->bnd[i] = 0;
         }
         /* back to w, with the faces' orientation checked */
         for (int i = 0; i < nvl; ++i)

@@ -238,12 +238,12 @@ static void test_eight(void **s)
     (void)s;
     check("eight.off", 2, 1);
 }
-/* genus 4: two of the six singular points become fills; the others (zeros inside flipped
+/* genus 4: four of the six singular points become fills; the others (zeros inside flipped
  * faces) are not cleaned yet and their faces stay not evaluable */
 static void test_fertility(void **s)
 {
     (void)s;
-    check("fertility.off", 2, 0);
+    check("fertility.off", 4, 0);
 }
 
 int main(void)
