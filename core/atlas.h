@@ -2,8 +2,8 @@
  * frame per face with its three corners laid out, the rigid (for the holomorphic
  * atlas: translation-only) map between the frames of the two faces of each
  * interior edge, and local development of a set of faces into one face's frame
- * by composing those maps. One representation serves the holomorphic atlas and,
- * later, flat cone metrics. */
+ * by composing those maps. One representation serves the holomorphic atlas and
+ * flat (cone) metrics given by edge lengths (osdm_atlas_from_metric). */
 #ifndef OSDM_INTERNAL_ATLAS_H
 #define OSDM_INTERNAL_ATLAS_H
 
@@ -48,6 +48,23 @@ typedef struct osdm_atlas {
  * does not cover are outside the domain. */
 osdm_status osdm_atlas_from_holomorphic(const osdm_mesh *m, const osdm_holomorphic *h, osdm_atlas *out,
                                         osdm_error *err);
+/* The atlas of a flat metric given by its edge lengths (edge_length[e], ne,
+ * e.g. osdm_conemetric_solve's): rigid transitions (translation_only = 0).
+ * Face t's frame puts corner 0 at the origin, corner 1 on the +x axis at the
+ * length of edge 01, corner 2 above the axis (y = 2 area / l01, Kahan's Heron
+ * formula). to_face[h], for an interior half-edge whose two faces are both in
+ * the domain, is the rigid map from face(twin h)'s frame into face(h)'s that
+ * takes the shared edge's endpoints onto each other (rotation from the two
+ * edge directions, normalised; translation matching the edge midpoints); the
+ * identity elsewhere. flipped[t]: the lengths of domain face t violate the
+ * (strict) triangle inequality (its corner 2 is then put on the axis).
+ * angle_sum: total frame angle at each vertex over the domain faces.
+ * vertex_order: copied when given (nv), else lround(angle_sum / 2 pi) - 1 at
+ * vertices interior to the domain and 0 at its boundary. in_domain (nf) may be
+ * NULL (every face). Errors: OSDM_ERR_INVALID_ARGUMENT for a length that is
+ * not positive and finite on a domain face, OSDM_ERR_OUT_OF_MEMORY. */
+osdm_status osdm_atlas_from_metric(const osdm_mesh *m, const double *edge_length, const unsigned char *in_domain,
+                                   const int *vertex_order, osdm_atlas *out, osdm_error *err);
 void osdm_atlas_free(osdm_atlas *a);
 
 /* Lays the neighbourhood of each singular point (vertex[i], order[i] >= 1) of a
