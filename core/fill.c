@@ -160,10 +160,8 @@ void osdm_fill_geom_init(osdm_fill_geom *g, const double q[6], int corner, doubl
     g->rho = rho;
     g->ra = OSDM_FILL_RA * rho;
     g->rb = OSDM_FILL_RB * rho;
-    g->r1 = OSDM_FILL_R1 * rho;
-    g->r2 = OSDM_FILL_R2 * rho;
+    osdm_fill_geom_set_radii(g, OSDM_FILL_R1 * rho, OSDM_FILL_R2 * rho);
     const double p = 1.0 / (k + 1);
-    g->scale = pow(g->r2, p);
     const double lam = pow(g->rb, p - 1);
     /* L [ea eb] = [A B] */
     double A[2] = {lam * la * cos(theta * p), lam * la * sin(theta * p)};
@@ -175,6 +173,30 @@ void osdm_fill_geom_init(osdm_fill_geom *g, const double q[6], int corner, doubl
     g->lin[1] = A[0] * i01 + B[0] * i11;
     g->lin[2] = A[1] * i00 + B[1] * i10;
     g->lin[3] = A[1] * i01 + B[1] * i11;
+}
+
+void osdm_fill_geom_init_outer(osdm_fill_geom *g, const double z[2], const double a[2], double theta, int k,
+                               double rho)
+{
+    memset(g, 0, sizeof *g);
+    g->order = k;
+    g->z[0] = z[0];
+    g->z[1] = z[1];
+    double ea[2] = {a[0] - z[0], a[1] - z[1]}, la = hypot(ea[0], ea[1]);
+    g->ea[0] = ea[0] / la;
+    g->ea[1] = ea[1] / la;
+    g->theta = theta;
+    g->rho = rho;
+    g->ra = OSDM_FILL_RA * rho;
+    g->rb = OSDM_FILL_RB * rho;
+    osdm_fill_geom_set_radii(g, OSDM_FILL_R1 * rho, OSDM_FILL_R2 * rho);
+}
+
+void osdm_fill_geom_set_radii(osdm_fill_geom *g, double r1, double r2)
+{
+    g->r1 = r1;
+    g->r2 = r2;
+    g->scale = pow(r2, 1.0 / (g->order + 1));
 }
 
 int osdm_fill_region(const osdm_fill_geom *g, const double x[2])

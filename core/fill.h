@@ -27,24 +27,39 @@
  * of the fan that sends each edge ray t e to lambda t |e| exp(i Theta_e / (k+1)),
  * lambda = rb^(1/(k+1) - 1), so that derivatives stay finite at z itself (the
  * surface P(xi) is smooth; only its parameter speed kinks across the star's
- * edges inside r < rb). Radii in units of rho_z: ra = 0.25, rb = 0.75,
- * r1 = 1.25, r2 = 3 (r2 stays inside the star: rho_z is at most 0.2 of z's
- * smallest height, DESIGN 4.6). P's coefficients are a fixed linear map of the
- * control points (least squares against F on a polar grid of the ring
- * r1 <= r <= r2, area weighted), so any primvar goes through the fill. */
+ * edges inside r < rb); ra = 0.25 rho_z, rb = 0.75 rho_z.
+ *
+ * Where the blend happens. The spline inside a cone's star is poorly shaped:
+ * its pieces are polynomials in w, i.e. even functions of zeta, while the
+ * surface goes once around the cone, so it folds (|H| hundreds of times the
+ * surface's typical values within the star, measured on eight.off) and no
+ * polynomial in xi fits it. So the fill is "wide" when it can be: it covers
+ * the star and the ring of faces around it (the faces sharing a vertex with
+ * the star, whose spline is normal), with r1 just beyond the star's outer
+ * corners and r2 just inside the ring's outer boundary (patch.c,
+ * cone_fill_faces). When the ring is not available (another cone's fill, a
+ * non-evaluable face, a band thinner than r2 / r1 = 1.4) the fill is "narrow":
+ * the star only, r1 = 1.25 rho_z, r2 = 3 rho_z (inside the star: rho_z is at
+ * most 0.2 of z's smallest height, DESIGN 4.6), with the poor shape described.
+ * P's coefficients are a fixed linear map of the control points: least
+ * squares against F on a barycentric grid of the band r1 <= r <= r2 (w-area
+ * weighted) plus OSDM_FILL_SMOOTHING times the thin-plate energy of P on the
+ * unit disk in xi (relative to the data term's trace), with the reproduction of
+ * constants made exact; so any primvar goes through the fill. */
 #ifndef OSDM_INTERNAL_FILL_H
 #define OSDM_INTERNAL_FILL_H
 
 #include "atlas.h"
 #include "mesh.h"
 
-#define OSDM_FILL_DEGREE 4
+#define OSDM_FILL_DEGREE 8
 #define OSDM_FILL_NMONO ((OSDM_FILL_DEGREE + 1) * (OSDM_FILL_DEGREE + 2) / 2)
 #define OSDM_FILL_RA 0.25
 #define OSDM_FILL_RB 0.75
 #define OSDM_FILL_R1 1.25
 #define OSDM_FILL_R2 3.0
 #define OSDM_FILL_SECTOR_MARGIN 1.0 /* > asin(1 / OSDM_FILL_R1) */
+#define OSDM_FILL_SMOOTHING 1e-2     /* weight of the thin-plate term in the fill's fit */
 
 /* A cone vertex and its star, faces in counter-clockwise order. */
 typedef struct osdm_cone {
@@ -91,6 +106,14 @@ typedef struct osdm_fill_geom {
  * `corner`, edge angle theta, angle alpha at z, cone order k, cloud radius rho. */
 void osdm_fill_geom_init(osdm_fill_geom *g, const double q[6], int corner, double theta, double alpha, int k,
                          double rho);
+
+/* A fill patch of a face not incident to the cone (the ring around the star): the
+ * cone at z and a vertex a of the face that is a neighbour of the cone, whose edge
+ * from the cone has cumulative angle theta (chart frame). */
+void osdm_fill_geom_init_outer(osdm_fill_geom *g, const double z[2], const double a[2], double theta, int k,
+                               double rho);
+/* The blend radii (and the normalisation of xi, scale = r2^(1/(k+1))). */
+void osdm_fill_geom_set_radii(osdm_fill_geom *g, double r1, double r2);
 
 /* Region of a chart point: 0 spline only (r >= r2), 1 blend, 2 fill only (r <= r1). */
 int osdm_fill_region(const osdm_fill_geom *g, const double x[2]);

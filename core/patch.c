@@ -586,6 +586,40 @@ static int spd_solve(double *N, int nm, double *R, int ncol)
     return 0;
 }
 
+/* Adds mu trace(N) / trace(T) T to the normal matrix N: T the thin-plate energy
+ * int_{|xi| < 1} |D^2 P|^2 of the monomials (P = sum_m c_m xi-monomial m), so that the
+ * fill stays smooth inside the disk where no data constrains it. */
+static void fill_regularize(double *N, int nm)
+{
+    const double mu = OSDM_FILL_SMOOTHING;
+    double *T = calloc((size_t)nm * nm, sizeof *T);
+    if (!T) return;
+    const int NR = 24, NA = 48;
+    for (int ir = 0; ir < NR; ++ir)
+        for (int ia = 0; ia < NA; ++ia) {
+            double r = (ir + 0.5) / NR, ph = 2 * 3.14159265358979323846 * (ia + 0.5) / NA, x = r * cos(ph), y = r * sin(ph);
+            double wgt = r / NR * (2 * 3.14159265358979323846 / NA), h[OSDM_FILL_NMONO][3];
+            for (int m = 0; m < nm; ++m) {
+                int d = 0;
+                while ((d + 1) * (d + 2) / 2 <= m) ++d;
+                int j = m - d * (d + 1) / 2, i = d - j;
+                h[m][0] = i > 1 ? i * (i - 1) * pow(x, i - 2) * pow(y, j) : 0;
+                h[m][1] = i && j ? i * j * pow(x, i - 1) * pow(y, j - 1) : 0;
+                h[m][2] = j > 1 ? j * (j - 1) * pow(x, i) * pow(y, j - 2) : 0;
+            }
+            for (int a = 0; a < nm; ++a)
+                for (int b = 0; b < nm; ++b)
+                    T[a * nm + b] += wgt * (h[a][0] * h[b][0] + 2 * h[a][1] * h[b][1] + h[a][2] * h[b][2]);
+        }
+    double tn = 0, tt = 0;
+    for (int a = 0; a < nm; ++a) {
+        tn += N[a * nm + a];
+        tt += T[a * nm + a];
+    }
+    for (int i = 0; i < nm * nm; ++i) N[i] += mu * tn / tt * T[i];
+    free(T);
+}
+
 static int index_of(const int *list, int n, int x)
 {
     for (int i = 0; i < n; ++i)
@@ -593,19 +627,144 @@ static int index_of(const int *list, int n, int x)
     return -1;
 }
 
-/* Fits the fill of every cone whose star is evaluable (fill.h) and turns its
- * star's patches into fill patches; the star faces of other cones become not
+/* The faces of cone ci's fill with their geometry (chart frames). The star always; when
+ * the ring around it (faces sharing a vertex with the star) is made of ordinary unclaimed
+ * patches, the ring too, with the blend band between the star's outer corners and the
+ * ring's outer boundary ("wide" fill: the spline inside a cone's star is poorly shaped,
+ * so the fill replaces all of it and blends where the spline is good). Otherwise the star
+ * alone with the band at [OSDM_FILL_R1, OSDM_FILL_R2] rho_z. Returns the count (at most cap),
+ * or -1 when the star is not all evaluable. */
+static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const osdm_atlas *a, int ci, double rho,
+                           const unsigned char *claimed, int *faces, osdm_fill_geom *g, int cap)
+{
+    const osdm_cones *C = &t->cones;
+    const osdm_cone *cz = &C->cone[ci];
+    if (cz->nfaces > cap) return -1;
+    int n = 0;
+    double rmax = 0;
+    for (int i = 0; i < cz->nfaces; ++i) {
+        const int f = C->face[cz->off + i], p = t->patch_of_face[f], c = C->corner[cz->off + i];
+        if (p < 0 || claimed[f]) return -1;
+        const osdm_patch *P = &t->patch[p];
+        faces[n] = f;
+        osdm_fill_geom_init(&g[n], P->q, c, C->theta[cz->off + i], C->alpha[cz->off + i], cz->order, rho);
+        const double *qa = P->q + 2 * ((c + 1) % 3);
+        rmax = fmax(rmax, hypot(qa[0] - g[n].z[0], qa[1] - g[n].z[1]));
+        ++n;
+    }
+    const int nstar = n;
+    int wide = 1;
+    for (int i = 0; i < nstar && wide; ++i) {
+        const int fs = faces[i], cs = C->corner[cz->off + i];
+        for (int q = 1; q < 3 && wide; ++q) {
+            const int v = m->tri[3 * fs + (cs + q) % 3];
+            int around[OSDM_PATCH_MAX_RING], na = 0, h0 = m->vert_he[v], h = h0;
+            do {
+                if (na < OSDM_PATCH_MAX_RING) around[na++] = h / 3;
+                h = osdm_he_rotate_ccw(m, h);
+            } while (h >= 0 && h != h0);
+            if (h < 0) {
+                wide = 0;
+                break;
+            }
+            osdm_rigid2 maps[OSDM_PATCH_MAX_RING];
+            for (int j = 0; j < na && wide; ++j) {
+                const int f = around[j];
+                if (index_of(faces, n, f) >= 0) continue;
+                const int p = t->patch_of_face[f];
+                if (p < 0 || claimed[f] || osdm_cones_of_face(m, C, f, NULL, NULL) >= 0 || n >= cap) {
+                    wide = 0;
+                    break;
+                }
+                /* the cone in f's frame (develop around v), then in f's chart frame */
+                if (osdm_atlas_develop(m, a, f, around, na, maps, NULL)) {
+                    wide = 0;
+                    break;
+                }
+                const int js = index_of(around, na, fs);
+                double zf[2];
+                osdm_rigid2_apply(&maps[js], a->corner + 6 * fs + 2 * cs, zf);
+                const osdm_patch *P = &t->patch[p];
+                const double *c0 = a->corner + 6 * f;
+                double ex = c0[2] - c0[0], ey = c0[3] - c0[1], qx = P->q[2] - P->q[0], qy = P->q[3] - P->q[1];
+                double l2 = ex * ex + ey * ey, cr = (ex * qx + ey * qy) / l2, sr = (ex * qy - ey * qx) / l2;
+                double zc[2] = {P->q[0] + cr * (zf[0] - c0[0]) - sr * (zf[1] - c0[1]),
+                                P->q[1] + sr * (zf[0] - c0[0]) + cr * (zf[1] - c0[1])};
+                int cv = 0;
+                while (m->tri[3 * f + cv] != v) ++cv;
+                /* the cumulative angle of the edge cone -> v: the star face whose next corner is v */
+                double th = 0;
+                for (int k2 = 0; k2 < cz->nfaces; ++k2)
+                    if (m->tri[3 * C->face[cz->off + k2] + (C->corner[cz->off + k2] + 1) % 3] == v)
+                        th = C->theta[cz->off + k2];
+                faces[n] = f;
+                osdm_fill_geom_init_outer(&g[n], zc, P->q + 2 * cv, th, cz->order, rho);
+                ++n;
+            }
+        }
+    }
+    if (!wide) return nstar;
+    /* the band: from just beyond the star's corners to just inside the ring's outer boundary */
+    double rmin = INFINITY;
+    for (int i = nstar; i < n; ++i) {
+        const int f = faces[i];
+        const osdm_patch *P = &t->patch[t->patch_of_face[f]];
+        for (int c = 0; c < 3; ++c) {
+            int tw = m->twin[3 * f + c];
+            if (tw >= 0 && index_of(faces, n, tw / 3) >= 0) continue;
+            const double *x = P->q + 2 * c, *y = P->q + 2 * ((c + 1) % 3), *zc = g[i].z;
+            double dx = y[0] - x[0], dy = y[1] - x[1];
+            double s = ((zc[0] - x[0]) * dx + (zc[1] - x[1]) * dy) / (dx * dx + dy * dy);
+            s = s < 0 ? 0 : (s > 1 ? 1 : s);
+            rmin = fmin(rmin, hypot(x[0] + s * dx - zc[0], x[1] + s * dy - zc[1]));
+        }
+    }
+    const double r1 = 1.02 * rmax, r2 = 0.98 * rmin;
+    if (!(r2 > 1.4 * r1)) return nstar;
+    for (int i = 0; i < n; ++i) osdm_fill_geom_set_radii(&g[i], r1, r2);
+    return n;
+}
+
+/* Fits the fill of every cone whose star is evaluable (fill.h, cone_fill_faces) and turns
+ * its faces' patches into fill patches; the star faces of other cones become not
  * evaluable (without a fill the spline is wrong near the cone). */
-static osdm_status build_fills(osdm_patch_table *t, const osdm_knots *k, osdm_error *err)
+static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                               osdm_error *err)
 {
     const osdm_cones *C = &t->cones;
     const int nm = OSDM_FILL_NMONO;
-    int nfp = 0, nfill = 0;
-    for (int ci = 0; ci < C->ncones; ++ci) {
+    enum { FCAP = 1024 };
+    if (!C->ncones) return OSDM_OK;
+    unsigned char *claimed = calloc((size_t)t->nf + 1, 1);
+    int *ffaces = malloc(sizeof(int) * FCAP);
+    osdm_fill_geom *fgeom = malloc(sizeof(osdm_fill_geom) * FCAP);
+    t->fill = calloc((size_t)C->ncones, sizeof *t->fill);
+    int fpcap = 64;
+    t->fillpatch = calloc((size_t)fpcap, sizeof *t->fillpatch);
+    osdm_patch_ws *ws = NULL;
+    osdm_status st = osdm_patch_ws_create(t, &ws, err);
+    if (st) {
+        free(claimed);
+        free(ffaces);
+        free(fgeom);
+        return st;
+    }
+    int cpcap = 1024, ncpall = 0, coefcap = 1024, ncoefall = 0, mapcap = 1024, nmap = 0;
+    t->fill_cp = malloc(sizeof(int) * (size_t)cpcap);
+    t->fill_coef = malloc(sizeof(double) * (size_t)coefcap);
+    t->fill_map = malloc(sizeof(int) * (size_t)mapcap);
+    double *w = malloc(sizeof(double) * 6 * (size_t)(t->max_cv + 1));
+    double *N = malloc(sizeof(double) * (size_t)nm * nm);
+    if (!claimed || !ffaces || !fgeom || !t->fill || !t->fillpatch || !t->fill_cp || !t->fill_coef ||
+        !t->fill_map || !w || !N) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (int ci = 0; ci < C->ncones && !st; ++ci) {
         const osdm_cone *cz = &C->cone[ci];
-        int ok = 1;
-        for (int i = 0; i < cz->nfaces; ++i) ok &= t->patch_of_face[C->face[cz->off + i]] >= 0;
-        if (!ok) {
+        const double rho = k->rho[cz->vertex];
+        const int nff = cone_fill_faces(t, m, a, ci, rho, claimed, ffaces, fgeom, FCAP);
+        if (nff < 0) {
             for (int i = 0; i < cz->nfaces; ++i) {
                 int f = C->face[cz->off + i];
                 if (t->patch_of_face[f] >= 0) {
@@ -615,42 +774,28 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_knots *k, osdm_er
             }
             continue;
         }
-        ++nfill;
-        nfp += cz->nfaces;
-    }
-    if (!nfill) return OSDM_OK;
-    t->fill = calloc((size_t)nfill, sizeof *t->fill);
-    t->fillpatch = calloc((size_t)nfp, sizeof *t->fillpatch);
-    osdm_patch_ws *ws = NULL;
-    osdm_status st = osdm_patch_ws_create(t, &ws, err);
-    if (st) return st;
-    int cpcap = 1024, ncpall = 0, coefcap = 1024, ncoefall = 0, mapcap = 1024, nmap = 0;
-    t->fill_cp = malloc(sizeof(int) * (size_t)cpcap);
-    t->fill_coef = malloc(sizeof(double) * (size_t)coefcap);
-    t->fill_map = malloc(sizeof(int) * (size_t)mapcap);
-    double *w = malloc(sizeof(double) * 6 * (size_t)(t->max_cv + 1));
-    double *N = malloc(sizeof(double) * (size_t)nm * nm);
-    if (!t->fill || !t->fillpatch || !t->fill_cp || !t->fill_coef || !t->fill_map || !w || !N) {
-        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-        goto done;
-    }
-    for (int ci = 0; ci < C->ncones && !st; ++ci) {
-        const osdm_cone *cz = &C->cone[ci];
-        if (t->patch_of_face[C->face[cz->off]] < 0) continue;
         osdm_fill *F = &t->fill[t->nfills];
         F->cone = ci;
         F->cp_off = ncpall;
-        const double rho = k->rho[cz->vertex];
         /* fill patches and the union of their control points */
         int fp0 = t->nfillpatches;
-        for (int i = 0; i < cz->nfaces; ++i) {
-            int p = t->patch_of_face[C->face[cz->off + i]];
+        if (t->nfillpatches + nff > fpcap) {
+            while (t->nfillpatches + nff > fpcap) fpcap *= 2;
+            osdm_fill_patch *q = realloc(t->fillpatch, sizeof *q * (size_t)fpcap);
+            if (!q) {
+                st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                goto done;
+            }
+            t->fillpatch = q;
+        }
+        for (int i = 0; i < nff; ++i) {
+            claimed[ffaces[i]] = 1;
+            int p = t->patch_of_face[ffaces[i]];
             osdm_patch *P = &t->patch[p];
             osdm_fill_patch *FP = &t->fillpatch[t->nfillpatches++];
             FP->patch = p;
             FP->fill = t->nfills;
-            osdm_fill_geom_init(&FP->g, P->q, C->corner[cz->off + i], C->theta[cz->off + i], C->alpha[cz->off + i],
-                                cz->order, rho);
+            FP->g = fgeom[i];
             for (int j = 0; j < P->ncv; ++j) {
                 int cp = t->cv[P->cv_off + j];
                 if (index_of(t->fill_cp + F->cp_off, F->ncp, cp) >= 0) continue;
@@ -682,35 +827,33 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_knots *k, osdm_er
         ncoefall += nm * ncl;
         memset(R, 0, sizeof(double) * (size_t)nm * ncl);
         memset(N, 0, sizeof(double) * (size_t)nm * nm);
-        /* least squares against the spline on a polar grid of the blend ring */
-        const int nr = 8, na = 32 * (cz->order + 1);
-        const osdm_fill_geom *g0 = &t->fillpatch[fp0].g;
-        for (int ir = 0; ir < nr && !st; ++ir) {
-            double r = g0->r1 + (ir + 0.5) * (g0->r2 - g0->r1) / nr;
-            for (int ia = 0; ia < na; ++ia) {
-                double th = (ia + 0.5) * cz->total / na;
-                int i = 0;
-                while (i + 1 < cz->nfaces && C->theta[cz->off + i + 1] <= th) ++i;
-                const osdm_fill_patch *FP = &t->fillpatch[fp0 + i];
-                const osdm_patch *P = &t->patch[FP->patch];
-                double ph = th - C->theta[cz->off + i], cs = cos(ph), sn = sin(ph);
-                double x[2] = {FP->g.z[0] + r * (FP->g.ea[0] * cs - FP->g.ea[1] * sn),
-                               FP->g.z[1] + r * (FP->g.ea[0] * sn + FP->g.ea[1] * cs)};
-                double l[3];
-                bary(P->q, P->q + 2, P->q + 4, x, l);
-                if ((st = osdm_patch_eval_basis(t, FP->patch, l[1], l[2], 0, 0, w, NULL, ws, err))) break;
-                double mono[OSDM_FILL_NMONO];
-                osdm_fill_monomials_at(&FP->g, x, mono);
-                for (int a = 0; a < nm; ++a)
-                    for (int b = 0; b < nm; ++b) N[a * nm + b] += r * mono[a] * mono[b];
-                for (int j = 0; j < P->ncv; ++j) {
-                    if (w[j] == 0) continue;
-                    int li = index_of(cl, ncl, t->cv[P->cv_off + j]);
-                    for (int a = 0; a < nm; ++a) R[a * ncl + li] += r * mono[a] * w[j];
+        /* least squares against the spline on the blend band: a barycentric grid on every fill
+         * face, the points with r1 <= r <= r2, weighted by their share of the face's area */
+        const int G = 40;
+        for (int i = fp0; i < t->nfillpatches && !st; ++i) {
+            const osdm_fill_patch *FP = &t->fillpatch[i];
+            const osdm_patch *P = &t->patch[FP->patch];
+            const double wa = 0.5 * fabs(frame_area2(P->q)) / ((G + 1) * (G + 2) / 2);
+            for (int iu = 0; iu <= G && !st; ++iu)
+                for (int iv = 0; iv + iu <= G; ++iv) {
+                    double u = (iu + 1.0 / 3) / (G + 1), v = (iv + 1.0 / 3) / (G + 1), l0 = 1 - u - v;
+                    double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+                    double r = hypot(x[0] - FP->g.z[0], x[1] - FP->g.z[1]);
+                    if (r < FP->g.r1 || r > FP->g.r2) continue;
+                    if ((st = osdm_patch_eval_basis(t, FP->patch, u, v, 0, 0, w, NULL, ws, err))) break;
+                    double mono[OSDM_FILL_NMONO];
+                    osdm_fill_monomials_at(&FP->g, x, mono);
+                    for (int a2 = 0; a2 < nm; ++a2)
+                        for (int b = 0; b < nm; ++b) N[a2 * nm + b] += wa * mono[a2] * mono[b];
+                    for (int j = 0; j < P->ncv; ++j) {
+                        if (w[j] == 0) continue;
+                        int li = index_of(cl, ncl, t->cv[P->cv_off + j]);
+                        for (int a2 = 0; a2 < nm; ++a2) R[a2 * ncl + li] += wa * mono[a2] * w[j];
+                    }
                 }
-            }
         }
         if (st) break;
+        fill_regularize(N, nm);
         if (spd_solve(N, nm, R, ncl)) {
             st = osdm_fail(err, OSDM_ERR_NUMERICAL, "fill of the cone at vertex %d: singular fitting system",
                            cz->vertex);
@@ -779,6 +922,9 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_knots *k, osdm_er
 done:
     free(w);
     free(N);
+    free(claimed);
+    free(ffaces);
+    free(fgeom);
     osdm_patch_ws_destroy(ws);
     return st;
 }
@@ -1119,7 +1265,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                      sizeof(int) * (size_t)(np ? out->patch[np - 1].cv_off + out->patch[np - 1].ncv : 0) +
                      nb * nc * nc * sizeof(double) + (size_t)nf * (sizeof(int) + 1);
     }
-    if ((st = build_fills(out, k, err))) goto done;
+    if ((st = build_fills(out, m, a, k, err))) goto done;
 done:
     if (layouts)
         for (int c = 0; c < nlayouts; ++c) layout_free(&layouts[c]);

@@ -21,13 +21,13 @@ osdm_status osdm_spline_singular_area_fraction(const osdm_spline *s, double *fra
     const osdm_patch_table *t = osdm_spline_patch_table(s);
     const double *pos = osdm_mesh_positions(m);
     if (!pos || t->nfillpatches == 0) return OSDM_OK;
-    /* whole surface: the 3-point Gauss rule per evaluable face; disks: a polar midpoint rule
-     * (NR x NA per fill patch) in each fill patch's chart, out to r2 */
-    enum { NR = 16, NA = 8 };
+    /* whole surface: the 3-point Gauss rule per evaluable face; disks: a barycentric midpoint
+     * grid (G^2 subtriangles) on every fill patch, the points inside the disk r < r2 */
+    enum { G = 24 };
     const int ncp = osdm_spline_num_control_points(s);
     int np = 0;
     for (int f = 0; f < m->nf; ++f) np += 3 * (t->patch_of_face[f] >= 0);
-    const int nd = t->nfillpatches * NR * NA;
+    const int nd = t->nfillpatches * G * G;
     double *ctrl = malloc(sizeof(double) * 3 * (size_t)(ncp + 1));
     int *faces = malloc(sizeof(int) * (size_t)(np + nd + 1));
     double *uv = malloc(sizeof(double) * 2 * (size_t)(np + nd + 1));
@@ -51,32 +51,30 @@ osdm_status osdm_spline_singular_area_fraction(const osdm_spline *s, double *fra
             wt[k] = 1.0 / 6; /* |S_u x S_v| du dv over the unit triangle (area 1/2), 3 points */
         }
     }
+    const int k0 = k;
     for (int i = 0; i < t->nfillpatches; ++i) {
         const osdm_fill_patch *FP = &t->fillpatch[i];
         const osdm_patch *P = &t->patch[FP->patch];
-        const osdm_cones *C = &t->cones;
-        const osdm_cone *cz = &C->cone[t->fill[FP->fill].cone];
-        double alpha = 0;
-        for (int j = 0; j < cz->nfaces; ++j)
-            if (C->face[cz->off + j] == P->face) alpha = C->alpha[cz->off + j];
-        const double det = P->e[0] * P->e[3] - P->e[1] * P->e[2], r2 = FP->g.r2;
-        for (int a = 0; a < NR; ++a)
-            for (int b = 0; b < NA; ++b, ++k) {
-                double r = (a + 0.5) * r2 / NR, ph = (b + 0.5) * alpha / NA, c = cos(ph), sn = sin(ph);
-                double x = FP->g.z[0] + r * (FP->g.ea[0] * c - FP->g.ea[1] * sn) - P->q[0];
-                double y = FP->g.z[1] + r * (FP->g.ea[0] * sn + FP->g.ea[1] * c) - P->q[1];
-                faces[k] = P->face;
-                uv[2 * k] = (x * P->e[3] - y * P->e[2]) / det;
-                uv[2 * k + 1] = (P->e[0] * y - P->e[1] * x) / det;
-                /* |S_x x S_y| = |S_u x S_v| / det; area element r dr dphi */
-                wt[k] = r * (r2 / NR) * (alpha / NA) / fabs(det);
-            }
+        for (int a = 0; a < G; ++a)
+            for (int b = 0; a + b < G; ++b)
+                for (int up = 0; up < 2 && a + b + up < G; ++up) {
+                    /* centroid of the lower (up = 0) or upper subtriangle of cell (a, b) */
+                    const double u = (a + (up ? 2.0 : 1.0) / 3) / G, v = (b + (up ? 2.0 : 1.0) / 3) / G;
+                    double l0 = 1 - u - v;
+                    double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+                    if (hypot(x[0] - FP->g.z[0], x[1] - FP->g.z[1]) >= FP->g.r2) continue;
+                    faces[k] = P->face;
+                    uv[2 * k] = u;
+                    uv[2 * k + 1] = v;
+                    wt[k] = 0.5 / (G * G);
+                    ++k;
+                }
     }
     osdm_eval_output out = {NULL, du, dv, NULL, NULL, NULL};
-    if ((st = osdm_spline_evaluate(s, np + nd, faces, uv, ctrl, 3, &out, 0, err))) goto done;
+    if ((st = osdm_spline_evaluate(s, k, faces, uv, ctrl, 3, &out, 0, err))) goto done;
     double total = 0, disk = 0;
-    for (int i = 0; i < np; ++i) total += wt[i] * cross_norm(du + 3 * i, dv + 3 * i);
-    for (int i = np; i < np + nd; ++i) disk += wt[i] * cross_norm(du + 3 * i, dv + 3 * i);
+    for (int i = 0; i < k0; ++i) total += wt[i] * cross_norm(du + 3 * i, dv + 3 * i);
+    for (int i = k0; i < k; ++i) disk += wt[i] * cross_norm(du + 3 * i, dv + 3 * i);
     *fraction = total > 0 ? disk / total : 0;
 done:
     free(ctrl);

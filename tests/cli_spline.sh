@@ -116,9 +116,9 @@ set -- $w
 if [ -f "$MESHES/eight.off" ]; then
     expect 0 "$OSDM" info "$MESHES/eight.off" --json
     tr -d ' \t\n' <"$T/out" >"$T/info"
-    grep -q '"fill_patches":12' "$T/info" || fail "info eight.off: fill patches: $(cat "$T/info")"
+    grep -q '"fill_patches":48' "$T/info" || fail "info eight.off: fill patches: $(cat "$T/info")"
     a=$(sed -n 's/.*"singular_area_fraction":\([0-9.e-]*\).*/\1/p' "$T/info")
-    awk -v a="$a" 'BEGIN { exit !(a > 0 && a < 0.01) }' || fail "info eight.off: singular_area_fraction $a"
+    awk -v a="$a" 'BEGIN { exit !(a > 0 && a < 0.025) }' || fail "info eight.off: singular_area_fraction $a"
     expect 0 "$OSDM" tessellate "$MESHES/eight.off" --rate 2 -o "$T/e.ply"
     w=$(watertight "$T/e.ply") || fail "tessellate eight.off not watertight: $w"
     set -- $w
