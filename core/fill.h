@@ -60,6 +60,8 @@
 #define OSDM_FILL_R2 3.0
 #define OSDM_FILL_SECTOR_MARGIN 1.0 /* > asin(1 / OSDM_FILL_R1) */
 #define OSDM_FILL_SMOOTHING 1e-2     /* weight of the thin-plate term in the fill's fit */
+#define OSDM_FILL_WIDE_RATIO 1.45    /* a wide fill's band r2 / r1 wanted: else one more ring */
+#define OSDM_FILL_MIN_RATIO 1.4      /* and accepted (else the narrow fill) */
 
 /* A cone vertex and its star, faces in counter-clockwise order. */
 typedef struct osdm_cone {

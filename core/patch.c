@@ -637,6 +637,7 @@ static int index_of(const int *list, int n, int x)
 static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const osdm_atlas *a, int ci, double rho,
                            const unsigned char *claimed, int *faces, osdm_fill_geom *g, int cap)
 {
+    if (cap > 1024) cap = 1024;
     const osdm_cones *C = &t->cones;
     const osdm_cone *cz = &C->cone[ci];
     if (cz->nfaces > cap) return -1;
@@ -653,74 +654,107 @@ static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const 
         ++n;
     }
     const int nstar = n;
-    int wide = 1;
-    for (int i = 0; i < nstar && wide; ++i) {
-        const int fs = faces[i], cs = C->corner[cz->off + i];
-        for (int q = 1; q < 3 && wide; ++q) {
-            const int v = m->tri[3 * fs + (cs + q) % 3];
-            int around[OSDM_PATCH_MAX_RING], na = 0, h0 = m->vert_he[v], h = h0;
-            do {
-                if (na < OSDM_PATCH_MAX_RING) around[na++] = h / 3;
-                h = osdm_he_rotate_ccw(m, h);
-            } while (h >= 0 && h != h0);
-            if (h < 0) {
-                wide = 0;
-                break;
-            }
-            osdm_rigid2 maps[OSDM_PATCH_MAX_RING];
-            for (int j = 0; j < na && wide; ++j) {
-                const int f = around[j];
-                if (index_of(faces, n, f) >= 0) continue;
-                const int p = t->patch_of_face[f];
-                if (p < 0 || claimed[f] || osdm_cones_of_face(m, C, f, NULL, NULL) >= 0 || n >= cap) {
-                    wide = 0;
-                    break;
+    /* Rings of faces around the star (faces sharing a vertex with those listed), each face's
+     * cone position (its atlas frame) and a reference corner with its cumulative angle carried
+     * across an edge shared with a face listed before it. */
+    double cpos[2 * 1024], th[1024];
+    int ref[1024];
+    for (int i = 0; i < nstar; ++i) {
+        const int f = faces[i], c = C->corner[cz->off + i];
+        cpos[2 * i] = a->corner[6 * f + 2 * c];
+        cpos[2 * i + 1] = a->corner[6 * f + 2 * c + 1];
+        ref[i] = (c + 1) % 3;
+        th[i] = C->theta[cz->off + i];
+    }
+    int best = nstar;
+    double best_r2 = 0;
+    for (int ring = 1, lo = 0; ring <= 2; ++ring) {
+        const int hi = n;
+        int ok = 1;
+        for (int progress = 1; progress && ok;) {
+            progress = 0;
+            for (int i = lo; i < hi && ok; ++i)
+                for (int q = 0; q < 3 && ok; ++q) {
+                    const int v = m->tri[3 * faces[i] + q], h0 = m->vert_he[v];
+                    int h = h0;
+                    do {
+                        const int gf = h / 3;
+                        if (index_of(faces, n, gf) < 0) {
+                            /* an edge of gf shared with a listed face */
+                            int hg = -1, li = -1;
+                            for (int e = 0; e < 3 && hg < 0; ++e) {
+                                int tw = m->twin[3 * gf + e];
+                                int j = tw >= 0 ? index_of(faces, n, tw / 3) : -1;
+                                if (j >= 0) {
+                                    hg = 3 * gf + e;
+                                    li = j;
+                                }
+                            }
+                            if (hg >= 0) {
+                                const int p = t->patch_of_face[gf];
+                                if (p < 0 || claimed[gf] || osdm_cones_of_face(m, C, gf, NULL, NULL) >= 0 || n >= cap) {
+                                    ok = 0;
+                                    break;
+                                }
+                                const int fl = faces[li];
+                                const double *cl = cpos + 2 * li, *ql = a->corner + 6 * fl;
+                                double cg[2];
+                                osdm_rigid2_apply(&a->to_face[hg], cl, cg);
+                                /* the shared edge's origin in gf is the destination in fl */
+                                const int vs = m->tri[hg];
+                                int kl = 0;
+                                while (m->tri[3 * fl + kl] != vs) ++kl;
+                                const double rx = ql[2 * ref[li]] - cl[0], ry = ql[2 * ref[li] + 1] - cl[1];
+                                const double vx = ql[2 * kl] - cl[0], vy = ql[2 * kl + 1] - cl[1];
+                                faces[n] = gf;
+                                cpos[2 * n] = cg[0];
+                                cpos[2 * n + 1] = cg[1];
+                                ref[n] = hg % 3;
+                                th[n] = th[li] + atan2(rx * vy - ry * vx, rx * vx + ry * vy);
+                                ++n;
+                                progress = 1;
+                            }
+                        }
+                        h = osdm_he_rotate_ccw(m, h);
+                    } while (h >= 0 && h != h0);
+                    if (h < 0) ok = 0;
                 }
-                /* the cone in f's frame (develop around v), then in f's chart frame */
-                if (osdm_atlas_develop(m, a, f, around, na, maps, NULL)) {
-                    wide = 0;
-                    break;
-                }
-                const int js = index_of(around, na, fs);
-                double zf[2];
-                osdm_rigid2_apply(&maps[js], a->corner + 6 * fs + 2 * cs, zf);
-                const osdm_patch *P = &t->patch[p];
-                const double *c0 = a->corner + 6 * f;
-                double ex = c0[2] - c0[0], ey = c0[3] - c0[1], qx = P->q[2] - P->q[0], qy = P->q[3] - P->q[1];
-                double l2 = ex * ex + ey * ey, cr = (ex * qx + ey * qy) / l2, sr = (ex * qy - ey * qx) / l2;
-                double zc[2] = {P->q[0] + cr * (zf[0] - c0[0]) - sr * (zf[1] - c0[1]),
-                                P->q[1] + sr * (zf[0] - c0[0]) + cr * (zf[1] - c0[1])};
-                int cv = 0;
-                while (m->tri[3 * f + cv] != v) ++cv;
-                /* the cumulative angle of the edge cone -> v: the star face whose next corner is v */
-                double th = 0;
-                for (int k2 = 0; k2 < cz->nfaces; ++k2)
-                    if (m->tri[3 * C->face[cz->off + k2] + (C->corner[cz->off + k2] + 1) % 3] == v)
-                        th = C->theta[cz->off + k2];
-                faces[n] = f;
-                osdm_fill_geom_init_outer(&g[n], zc, P->q + 2 * cv, th, cz->order, rho);
-                ++n;
+        }
+        if (!ok) break;
+        /* the band: from just beyond the star's corners to just inside the outer boundary */
+        double rmin = INFINITY;
+        for (int i = nstar; i < n; ++i) {
+            const int f = faces[i];
+            const double *q = a->corner + 6 * f, *zc = cpos + 2 * i;
+            for (int c = 0; c < 3; ++c) {
+                int tw = m->twin[3 * f + c];
+                if (tw >= 0 && index_of(faces, n, tw / 3) >= 0) continue;
+                const double *x = q + 2 * c, *y = q + 2 * ((c + 1) % 3);
+                double dx = y[0] - x[0], dy = y[1] - x[1];
+                double sp = ((zc[0] - x[0]) * dx + (zc[1] - x[1]) * dy) / (dx * dx + dy * dy);
+                sp = sp < 0 ? 0 : (sp > 1 ? 1 : sp);
+                rmin = fmin(rmin, hypot(x[0] + sp * dx - zc[0], x[1] + sp * dy - zc[1]));
             }
         }
+        best = n;
+        best_r2 = 0.98 * rmin;
+        if (best_r2 >= OSDM_FILL_WIDE_RATIO * 1.02 * rmax) break;
+        lo = hi;
     }
-    if (!wide) return nstar;
-    /* the band: from just beyond the star's corners to just inside the ring's outer boundary */
-    double rmin = INFINITY;
+    const double r1 = 1.02 * rmax, r2 = best_r2;
+    if (!(r2 > OSDM_FILL_MIN_RATIO * r1)) return nstar;
+    n = best;
     for (int i = nstar; i < n; ++i) {
+        /* atlas frame -> chart frame (rigid, from the first edge) */
         const int f = faces[i];
         const osdm_patch *P = &t->patch[t->patch_of_face[f]];
-        for (int c = 0; c < 3; ++c) {
-            int tw = m->twin[3 * f + c];
-            if (tw >= 0 && index_of(faces, n, tw / 3) >= 0) continue;
-            const double *x = P->q + 2 * c, *y = P->q + 2 * ((c + 1) % 3), *zc = g[i].z;
-            double dx = y[0] - x[0], dy = y[1] - x[1];
-            double s = ((zc[0] - x[0]) * dx + (zc[1] - x[1]) * dy) / (dx * dx + dy * dy);
-            s = s < 0 ? 0 : (s > 1 ? 1 : s);
-            rmin = fmin(rmin, hypot(x[0] + s * dx - zc[0], x[1] + s * dy - zc[1]));
-        }
+        const double *c0 = a->corner + 6 * f;
+        double ex = c0[2] - c0[0], ey = c0[3] - c0[1], qx = P->q[2] - P->q[0], qy = P->q[3] - P->q[1];
+        double l2 = ex * ex + ey * ey, cr = (ex * qx + ey * qy) / l2, sr = (ex * qy - ey * qx) / l2;
+        double dx = cpos[2 * i] - c0[0], dy = cpos[2 * i + 1] - c0[1];
+        double zc[2] = {P->q[0] + cr * dx - sr * dy, P->q[1] + sr * dx + cr * dy};
+        osdm_fill_geom_init_outer(&g[i], zc, P->q + 2 * ref[i], th[i], cz->order, rho);
     }
-    const double r1 = 1.02 * rmax, r2 = 0.98 * rmin;
-    if (!(r2 > 1.4 * r1)) return nstar;
     for (int i = 0; i < n; ++i) osdm_fill_geom_set_radii(&g[i], r1, r2);
     return n;
 }

@@ -1,6 +1,5 @@
 /* test_spline_fill.c: singular regions (issue 5, DESIGN 4.5 and 4.9) on the
- * closed dev meshes of genus 2 and 4 (3holes.off: no singular point is a
- * clean cone yet): every point of every evaluable face evaluates to finite
+ * closed dev meshes of genus 2, 3 and 4: every point of every evaluable face evaluates to finite
  * values (eight.off: every face); partition of unity of the fill patches' basis; the fill's
  * rim (r = r2, where the blend starts, and r = r1, where the spline stops)
  * crossed with one-sided limits: position gap / diagonal and normal jump;
@@ -279,6 +278,13 @@ static void test_eight(void **s)
     (void)s;
     check("eight.off", 2, 1, 8, 0.025);
 }
+/* genus 3: three of the four singular points become fills (their stars' rings overlap
+ * another cone's, so the fills are narrow); the fourth is not cleaned yet */
+static void test_3holes(void **s)
+{
+    (void)s;
+    check("3holes.off", 3, 0, 0, 0.01);
+}
 /* genus 4: four of the six singular points become fills; the others (zeros inside flipped
  * faces) are not cleaned yet and their faces stay not evaluable. The spline itself has
  * curvature spikes next to some fills here (no bound asserted; the figure is printed). */
@@ -292,6 +298,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_eight),
+        cmocka_unit_test(test_3holes),
         cmocka_unit_test(test_fertility),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
