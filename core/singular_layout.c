@@ -104,7 +104,7 @@ static void mean_value_solve(const osdm_mesh *m, sl_work *W, int nvl, int lz, do
 
 /* One singular point: the disk around `center`, the cone at z (center or a neighbour);
  * returns 1 if re-laid out, 0 if skipped. */
-static int relayout(const osdm_mesh *m, osdm_atlas *a, int center, int z, int k, sl_work *W)
+static int relayout(const osdm_mesh *m, osdm_atlas *a, int center, int z, int k, int uniform, int grow, sl_work *W)
 {
     int nd = 0, nvl = 0, ok = 1;
     /* D: faces incident to z or to a neighbour of z whose index or star is singular, i.e. the
@@ -123,6 +123,20 @@ static int relayout(const osdm_mesh *m, osdm_atlas *a, int center, int z, int k,
         h = osdm_he_rotate_ccw(m, h);
     } while (h >= 0 && h != h0);
     if (h < 0) return 0;
+    /* grow > 1: the seeds' neighbours are seeds too (a larger disk) */
+    for (int gr = 1, n0 = ns; gr < grow; ++gr) {
+        const int n1 = ns;
+        for (int i = gr == 1 ? 0 : n0; i < n1; ++i) {
+            int g0 = m->vert_he[seeds[i]], g = g0;
+            do {
+                int v = osdm_he_dest(m, g), seen = 0;
+                for (int j = 0; j < ns; ++j) seen |= seeds[j] == v;
+                if (!seen && ns < 512) seeds[ns++] = v;
+                g = osdm_he_rotate_ccw(m, g);
+            } while (g >= 0 && g != g0);
+        }
+        n0 = n1;
+    }
     /* faces around every vertex within one edge of a seed */
     for (int i = 0; i < ns && ok; ++i) {
         int g0 = m->vert_he[seeds[i]], g = g0;
@@ -262,6 +276,7 @@ static int relayout(const osdm_mesh *m, osdm_atlas *a, int center, int z, int k,
             else scale = fmax(scale, cabs(W->zeta[i]));
         }
         mean_value_solve(m, W, nvl, lz, scale);
+        if (uniform) {
         /* the cone's neighbours evenly around it (same mean radius and mean rotation): the
          * holomorphic atlas multiplies the angles at the cone by k + 1, so uneven mesh angles
          * there turn into slivers (a 87-degree face becomes 174 degrees for k = 1) */
@@ -295,6 +310,7 @@ static int relayout(const osdm_mesh *m, osdm_atlas *a, int center, int z, int k,
             mean_value_solve(m, W, nvl, lz, scale);
             for (int i = 0; i < nvl; ++i)
                 if (W->bnd[i] == 2) W->bnd[i] = 0;
+        }
         }
         /* back to w, with the faces' orientation checked */
         for (int i = 0; i < nvl; ++i)
@@ -411,14 +427,18 @@ osdm_status osdm_atlas_regularize_singular(const osdm_mesh *m, osdm_atlas *a, in
                 cand[y] = cand[y - 1];
                 cand[y - 1] = tc;
             }
-        for (int x = 0; x < nc; ++x) {
-            if (!(pred[x] < SL_PI)) break;
-            if (relayout(m, a, c, cand[x], k, &W)) {
-                vertex[i] = cand[x];
-                if (regularized) ++*regularized;
-                break;
+        /* first the cone's neighbours evenly spread, then as the mean-value embedding puts
+         * them, then both on a disk one ring larger */
+        int done = 0;
+        for (int attempt = 0; attempt < 4 && !done; ++attempt)
+            for (int x = 0; x < nc && !done; ++x) {
+                if (!(pred[x] < SL_PI)) break;
+                if (relayout(m, a, c, cand[x], k, !(attempt & 1), 1 + attempt / 2, &W)) {
+                    vertex[i] = cand[x];
+                    if (regularized) ++*regularized;
+                    done = 1;
+                }
             }
-        }
     }
 done:
     free(W.flocal);

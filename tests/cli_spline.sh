@@ -2,8 +2,8 @@
 # cli_spline.sh: the spline commands of osdm: info's spline keys, eval (output format,
 # bad lines with their line number, exit codes), tessellate (watertight OBJ and PLY of a
 # closed genus-1 input (a generated torus): every edge in exactly two triangles, Euler
-# characteristic 0; a
-# genus-2 input with unfilled singular faces fails with 3), bench --spline-only --json.
+# characteristic 0; eight.off watertight with its singular points filled; faces the spline
+# does not cover fail with 3), bench --spline-only --json.
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
 OSDM=$1
 MESHES=$2
@@ -124,18 +124,20 @@ if [ -f "$MESHES/eight.off" ]; then
     set -- $w
     [ "$4" -eq -2 ] || fail "tessellate eight.off: Euler characteristic: $w"
 fi
-# genus 3: singular points the fills do not handle yet (zeros inside flipped faces) leave faces
-# not evaluable -> numerical failure, one line
-if [ -f "$MESHES/3holes.off" ]; then
-    expect 3 "$OSDM" tessellate "$MESHES/3holes.off" --rate 1 -o "$T/h.obj"
-    [ "$(wc -l <"$T/err")" -eq 1 ] || fail "tessellate 3holes.off: one-line error expected"
-    grep -q 'not evaluable' "$T/err" || fail "tessellate 3holes.off: message"
-    # and eval on such a face
-    face=$(sed -n 's/.*face \([0-9]*\) is not evaluable.*/\1/p' "$T/err")
-    printf '%s 0.3 0.3\n' "$face" >"$T/sing"
-    expect 3 "$OSDM" eval "$MESHES/3holes.off" --coords "$T/sing"
-    [ "$(wc -l <"$T/err")" -eq 1 ] || fail "eval on a singular face: one-line error expected"
-fi
+# faces the spline does not cover (a genus-0 second component next to the torus) -> numerical
+# failure, one line
+awk '{ print } END { printf "v 9 0 0\nv 11 0 0\nv 10 1 0\nv 10 -1 0\nv 10 0 1\nv 10 0 -1\n" }' "$T/torus.obj" >"$T/mixed.obj"
+nv=$(grep -c '^v ' "$T/torus.obj")
+awk -v o="$nv" 'BEGIN { split("1 3 5 3 2 5 2 4 5 4 1 5 3 1 6 2 3 6 4 2 6 1 4 6", f, " ");
+    for (i = 1; i <= 24; i += 3) printf "f %d %d %d\n", o + f[i], o + f[i + 1], o + f[i + 2] }' >>"$T/mixed.obj"
+expect 3 "$OSDM" tessellate "$T/mixed.obj" --rate 1 -o "$T/h.obj"
+[ "$(wc -l <"$T/err")" -eq 1 ] || fail "tessellate mixed.obj: one-line error expected"
+grep -q 'not evaluable' "$T/err" || fail "tessellate mixed.obj: message"
+# and eval on such a face
+face=$(sed -n 's/.*face \([0-9]*\) is not evaluable.*/\1/p' "$T/err")
+printf '%s 0.3 0.3\n' "$face" >"$T/sing"
+expect 3 "$OSDM" eval "$T/mixed.obj" --coords "$T/sing"
+[ "$(wc -l <"$T/err")" -eq 1 ] || fail "eval on a face not covered: one-line error expected"
 expect 1 "$OSDM" tessellate "$T/torus.obj" --rate 2 -o "$T/t.stl"
 expect 1 "$OSDM" tessellate "$T/torus.obj" -o "$T/t.obj"
 expect 1 "$OSDM" tessellate "$T/torus.obj" --rate 0 -o "$T/t.obj"

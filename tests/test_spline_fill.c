@@ -278,20 +278,21 @@ static void test_eight(void **s)
     (void)s;
     check("eight.off", 2, 1, 8, 0.025);
 }
-/* genus 3: three of the four singular points become fills (their stars' rings overlap
- * another cone's, so the fills are narrow); the fourth is not cleaned yet */
+/* genus 3: every singular point becomes a fill (one after a larger layout disk); every
+ * face evaluates. The spline has curvature spikes in some blend bands here (no bound
+ * asserted; the figure is printed). */
 static void test_3holes(void **s)
 {
     (void)s;
-    check("3holes.off", 3, 0, 0, 0.01);
+    check("3holes.off", 4, 1, 0, 0.02);
 }
-/* genus 4: four of the six singular points become fills; the others (zeros inside flipped
- * faces) are not cleaned yet and their faces stay not evaluable. The spline itself has
- * curvature spikes next to some fills here (no bound asserted; the figure is printed). */
+/* genus 4: all six singular points become fills; every face evaluates. One fill's
+ * polynomial cannot follow the detailed surface over its rings (no curvature bound
+ * asserted; the figure is printed). */
 static void test_fertility(void **s)
 {
     (void)s;
-    check("fertility.off", 4, 0, 0, 0.01);
+    check("fertility.off", 6, 1, 0, 0.02);
 }
 
 int main(void)

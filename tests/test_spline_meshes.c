@@ -213,18 +213,48 @@ static void test_chart_independence(void **state)
     }
 }
 
-/* Genus 3: faces touching singular points that are not clean cones (zeros inside flipped
- * faces the layout could not clean, fill.h / singular_layout.c) are not patches; evaluating
- * them gives NaN and OSDM_ERR_NOT_EVALUABLE naming the first, while the other points are
- * evaluated. The evaluable faces, fill patches included, keep partition of unity. */
+/* torus.off and, as a second component, an octahedron (genus 0: no atlas covers it). */
+static osdm_mesh *torus_and_octahedron(void)
+{
+    char path[1024];
+    tm_shared_path("torus.off", path, sizeof path);
+    osdm_mesh_arrays a;
+    osdm_error err = {OSDM_OK, ""};
+    if (osdm_read_off(path, NULL, &a, &err)) return NULL;
+    static const double ov[18] = {1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1};
+    static const int of[24] = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+    const int nv = a.num_vertices + 6, nf = a.num_faces + 8;
+    int nidx = 0;
+    for (int f = 0; f < a.num_faces; ++f) nidx += a.face_sizes[f];
+    double *pos = malloc(sizeof(double) * 3 * (size_t)nv);
+    int *sizes = malloc(sizeof(int) * (size_t)nf), *idx = malloc(sizeof(int) * (size_t)(nidx + 24));
+    memcpy(pos, a.positions, sizeof(double) * 3 * (size_t)a.num_vertices);
+    for (int i = 0; i < 18; ++i) pos[3 * a.num_vertices + i] = 10 + ov[i]; /* away from the torus */
+    memcpy(sizes, a.face_sizes, sizeof(int) * (size_t)a.num_faces);
+    memcpy(idx, a.face_vertices, sizeof(int) * (size_t)nidx);
+    for (int i = 0; i < 8; ++i) sizes[a.num_faces + i] = 3;
+    for (int i = 0; i < 24; ++i) idx[nidx + i] = a.num_vertices + of[i];
+    osdm_mesh_desc d = {nv, pos, nf, sizes, idx};
+    osdm_mesh *m = NULL;
+    osdm_status st = osdm_mesh_create(&d, &m, &err);
+    osdm_mesh_arrays_free(&a);
+    free(pos);
+    free(sizes);
+    free(idx);
+    return st ? NULL : m;
+}
+
+/* Faces the spline does not cover (here a genus-0 component; also faces at singular points
+ * the core could not clean) are not patches; evaluating them gives NaN and
+ * OSDM_ERR_NOT_EVALUABLE naming the first, while the other points are evaluated. The
+ * evaluable faces keep partition of unity. */
 static void test_singular_faces(void **state)
 {
     (void)state;
-    osdm_mesh *m = st_load_shared("3holes.off");
+    osdm_mesh *m = torus_and_octahedron();
     assert_non_null(m);
     st_spline c;
     assert_int_equal(st_build(&c, m, 3, 0), 0);
-    check_built_net(&c, "3holes.off", 3);
     const osdm_spline *s = c.s;
     const osdm_atlas *a = osdm_spline_atlas(s);
     int nbad = 0, first_bad = -1, first_good = -1;
@@ -244,8 +274,7 @@ static void test_singular_faces(void **state)
             first_good = t;
         }
     }
-    assert_true(osdm_spline_num_singular_points(s) >= 1);
-    assert_true(nbad > 0 && nbad < m->nf / 4);
+    assert_int_equal(nbad, 8);
     assert_true(first_good >= 0);
     int faces[3] = {first_good, first_bad, first_good};
     double uv[6] = {0.2, 0.3, 0.3, 0.3, 0.5, 0.1}, P[9];
@@ -264,7 +293,6 @@ static void test_singular_faces(void **state)
     const int mx = c.pt->max_cv;
     double *wb = malloc(sizeof(double) * 6 * (size_t)mx), worst = 0, worst_d = 0;
     st_rng r = {8};
-    int near = 0;
     for (int t = 0; t < m->nf; ++t) {
         int p = c.pt->patch_of_face[t];
         if (p < 0) continue;
@@ -280,16 +308,10 @@ static void test_singular_faces(void **state)
         }
         worst = fmax(worst, fabs(sum - 1));
         worst_d = fmax(worst_d, fabs(su) / abs);
-        int ring[OSDM_PATCH_MAX_RING], nr = osdm_atlas_face_ring(m, t, ring, OSDM_PATCH_MAX_RING), has = 0;
-        for (int j = 0; j < nr; ++j)
-            for (int k = 0; k < 3; ++k) has |= a->vertex_order[m->tri[3 * ring[j] + k]] != 0;
-        near += has;
     }
-    print_message("eight.off n=3: %d singular points, %d of %d faces not evaluable; partition of unity on the "
-                  "others %.1e (derivative %.1e), %d of them with a singular vertex in their ring\n",
-                  osdm_spline_num_singular_points(s), nbad, m->nf, worst, worst_d, near);
+    print_message("torus + octahedron n=3: %d of %d faces not evaluable; partition of unity on the others %.1e "
+                  "(derivative %.1e)\n", nbad, m->nf, worst, worst_d);
     assert_true(worst <= 1e-12 && worst_d <= 1e-12);
-    assert_true(near > 0);
     free(wb);
     st_free(&c);
     osdm_mesh_destroy(m);
