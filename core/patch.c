@@ -788,9 +788,10 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
     t->fill_coef = malloc(sizeof(double) * (size_t)coefcap);
     t->fill_map = malloc(sizeof(int) * (size_t)mapcap);
     double *w = malloc(sizeof(double) * 6 * (size_t)(t->max_cv + 1));
+    int *lmap = malloc(sizeof(int) * (size_t)(t->max_cv + 1));
     double *N = malloc(sizeof(double) * (size_t)nm * nm);
     if (!claimed || !ffaces || !fgeom || !t->fill || !t->fillpatch || !t->fill_cp || !t->fill_coef ||
-        !t->fill_map || !w || !N) {
+        !t->fill_map || !w || !lmap || !N) {
         st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
     }
@@ -868,6 +869,7 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
             const osdm_fill_patch *FP = &t->fillpatch[i];
             const osdm_patch *P = &t->patch[FP->patch];
             const double wa = 0.5 * fabs(frame_area2(P->q)) / ((G + 1) * (G + 2) / 2);
+            for (int j = 0; j < P->ncv; ++j) lmap[j] = index_of(cl, ncl, t->cv[P->cv_off + j]);
             for (int iu = 0; iu <= G && !st; ++iu)
                 for (int iv = 0; iv + iu <= G; ++iv) {
                     double u = (iu + 1.0 / 3) / (G + 1), v = (iv + 1.0 / 3) / (G + 1), l0 = 1 - u - v;
@@ -881,7 +883,7 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
                         for (int b = 0; b < nm; ++b) N[a2 * nm + b] += wa * mono[a2] * mono[b];
                     for (int j = 0; j < P->ncv; ++j) {
                         if (w[j] == 0) continue;
-                        int li = index_of(cl, ncl, t->cv[P->cv_off + j]);
+                        const int li = lmap[j];
                         for (int a2 = 0; a2 < nm; ++a2) R[a2 * ncl + li] += wa * mono[a2] * w[j];
                     }
                 }
@@ -955,6 +957,7 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
     }
 done:
     free(w);
+    free(lmap);
     free(N);
     free(claimed);
     free(ffaces);
