@@ -24,7 +24,7 @@ std::string htmlEscape(const std::string &s)
 }
 
 namespace {
-const int W = 520, H = 320, L = 70, Rm = 20, T = 34, B = 50;
+const int W = 520, H = 320, L = 80, Rm = 20, T = 34, B = 50; // L: room for the y label and "%.2e" ticks
 
 std::string num(double v)
 {
@@ -58,7 +58,9 @@ void axes(std::ostringstream &o, const Frame &f, const std::string &xl, const st
       << "\"/></g>\n";
     for (int i = 0; i <= 4; ++i) {
         double x = f.x0 + (f.x1 - f.x0) * i / 4, y = f.y0 + (f.y1 - f.y0) * i / 4;
-        o << "<text x=\"" << f.px(x) << "\" y=\"" << H - B + 15 << "\" text-anchor=\"middle\">" << num(x)
+        // the last x tick ends at the axis end: centred, a wide label would leave the SVG
+        o << "<text x=\"" << f.px(x) << "\" y=\"" << H - B + 15 << "\" text-anchor=\"" << (i == 4 ? "end" : "middle")
+          << "\">" << num(x)
           << "</text>\n";
         o << "<text x=\"" << L - 5 << "\" y=\"" << f.py(y) + 4 << "\" text-anchor=\"end\">" << num(y) << "</text>\n";
         o << "<line x1=\"" << L << "\" y1=\"" << f.py(y) << "\" x2=\"" << W - Rm << "\" y2=\"" << f.py(y)

@@ -24,6 +24,8 @@ const char *osdm_status_name(osdm_status s)
     case OSDM_ERR_NONMANIFOLD_VERTEX: return "nonmanifold_vertex";
     case OSDM_ERR_NONORIENTABLE: return "nonorientable";
     case OSDM_ERR_TOPOLOGY: return "topology";
+    case OSDM_ERR_VERSION: return "version";
+    case OSDM_ERR_CHECKSUM: return "checksum";
     case OSDM_ERR_NUMERICAL: return "numerical";
     case OSDM_ERR_NOT_EVALUABLE: return "not_evaluable";
     }

@@ -10,12 +10,15 @@
 
 #include "error.h"
 #include "patch.h"
+#include "spline_parts.h"
 
 #define SPLINE_PI 3.14159265358979323846
 #define SPLINE_POOL 64 /* evaluation workspaces kept warm between calls */
 
 struct osdm_spline {
     const osdm_mesh *m;
+    osdm_mesh *owned_mesh;  /* a loaded spline's own copy of its mesh (spline_parts.h), else NULL */
+    int chart_faces, atlas_kind; /* as built (osdm_spline_used_options) */
     int degree;
     double knot_fraction;
     osdm_homology hb;
@@ -66,7 +69,37 @@ void osdm_spline_destroy(osdm_spline *s)
     osdm_holomorphic_free(&s->h);
     osdm_homology_free(&s->hb);
     free(s->sing);
+    osdm_mesh_destroy(s->owned_mesh);
     free(s);
+}
+
+/* The singular points and the figures of a spline whose stages are all built. */
+static osdm_status finish_figures(osdm_spline *s, osdm_error *err)
+{
+    s->nsing = s->h.nsing;
+    s->sing = calloc((size_t)(s->nsing > 0 ? s->nsing : 1), sizeof *s->sing);
+    if (!s->sing) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int i = 0; i < s->nsing; ++i) {
+        s->sing[i].vertex = s->h.sing[i].vertex;
+        s->sing[i].order = s->h.sing[i].order;
+        s->sing[i].component = s->h.sing[i].component;
+        s->sing[i].cone_angle = 2 * SPLINE_PI * (s->h.sing[i].order + 1);
+    }
+    osdm_spline_info *in = &s->info;
+    in->degree = s->degree;
+    in->control_points = s->cn.ncp;
+    in->patches = s->pt.npatches;
+    in->fill_patches = s->pt.nfillpatches;
+    in->max_patch_size = s->pt.max_cv;
+    in->knot_min_margin = s->kn.min_margin;
+    in->knot_violations = s->kn.violations;
+    in->knot_fraction = s->knot_fraction;
+    in->core_area_fraction = s->pt.area > 0 ? s->pt.core_area / s->pt.area : 0;
+    in->charts = s->pt.ncharts;
+    in->memory_bytes = (double)(s->pt.bytes + osdm_controlnet_bytes(&s->cn, s->m));
+    in->memory_bytes_graph = (double)s->pt.graph_bytes;
+    in->workspace_bytes = (double)s->pt.workspace_bytes;
+    return OSDM_OK;
 }
 
 osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options *opt, osdm_spline **out,
@@ -98,6 +131,8 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     s->m = mesh;
     s->degree = o.degree;
     s->knot_fraction = o.knot_fraction;
+    s->chart_faces = o.chart_faces > 0 ? o.chart_faces : OSDM_PATCH_DEFAULT_CHART_FACES;
+    s->atlas_kind = (int)o.atlas;
     osdm_status st;
     double t0 = now_s();
     if ((st = osdm_homology_compute(mesh, &s->hb, err))) goto fail;
@@ -122,7 +157,8 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
         if (st) goto fail;
     }
     double t3 = now_s();
-    if ((st = osdm_knots_create(mesh, &s->at, o.degree, o.knot_fraction, NULL, &s->kn, err))) goto fail;
+    if ((st = osdm_knots_create_threads(mesh, &s->at, o.degree, o.knot_fraction, NULL, o.threads, &s->kn, err)))
+        goto fail;
     double t4 = now_s();
     if ((st = osdm_controlnet_create(mesh, &s->at, &s->kn, &s->cn, err))) goto fail;
     double t5 = now_s();
@@ -130,32 +166,8 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     if ((st = osdm_patch_table_create(mesh, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
     double t6 = now_s();
 
-    s->nsing = s->h.nsing;
-    s->sing = calloc((size_t)(s->nsing > 0 ? s->nsing : 1), sizeof *s->sing);
-    if (!s->sing) {
-        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-        goto fail;
-    }
-    for (int i = 0; i < s->nsing; ++i) {
-        s->sing[i].vertex = s->h.sing[i].vertex;
-        s->sing[i].order = s->h.sing[i].order;
-        s->sing[i].component = s->h.sing[i].component;
-        s->sing[i].cone_angle = 2 * SPLINE_PI * (s->h.sing[i].order + 1);
-    }
+    if ((st = finish_figures(s, err))) goto fail;
     osdm_spline_info *in = &s->info;
-    in->degree = s->degree;
-    in->control_points = s->cn.ncp;
-    in->patches = s->pt.npatches;
-    in->fill_patches = s->pt.nfillpatches;
-    in->max_patch_size = s->pt.max_cv;
-    in->knot_min_margin = s->kn.min_margin;
-    in->knot_violations = s->kn.violations;
-    in->knot_fraction = s->knot_fraction;
-    in->core_area_fraction = s->pt.area > 0 ? s->pt.core_area / s->pt.area : 0;
-    in->charts = s->pt.ncharts;
-    in->memory_bytes = (double)(s->pt.bytes + osdm_controlnet_bytes(&s->cn, mesh));
-    in->memory_bytes_graph = (double)s->pt.graph_bytes;
-    in->workspace_bytes = (double)s->pt.workspace_bytes;
     in->seconds_homology = t1 - t0;
     in->seconds_conformal = t2 - t1;
     in->seconds_atlas = t3 - t2;
@@ -339,3 +351,55 @@ const osdm_holomorphic *osdm_spline_holomorphic(const osdm_spline *s) { return &
 const osdm_controlnet *osdm_spline_controlnet(const osdm_spline *s) { return &s->cn; }
 const osdm_patch_table *osdm_spline_patch_table(const osdm_spline *s) { return &s->pt; }
 osdm_patch_ws *osdm_spline_workspace_patch(osdm_spline_workspace *ws) { return ws->pw; }
+
+/* A spline from saved parts (spline_parts.h): the patch-table stage of osdm_spline_create,
+ * then its singular points and figures as there. */
+osdm_status osdm_spline_assemble(osdm_spline_parts *p, int threads, osdm_spline **out, osdm_error *err)
+{
+    if (!out || !p) {
+        osdm_spline_parts_free(p);
+        return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "spline: NULL argument");
+    }
+    *out = NULL;
+    osdm_spline *s = calloc(1, sizeof *s);
+    if (!s) {
+        osdm_spline_parts_free(p);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    for (int i = 0; i < SPLINE_POOL; ++i) atomic_flag_clear(&s->busy[i]);
+    s->m = p->mesh;
+    s->owned_mesh = p->owns_mesh ? p->mesh : NULL;
+    s->degree = p->degree;
+    s->knot_fraction = p->knot_fraction;
+    s->chart_faces = p->chart_faces;
+    s->atlas_kind = p->atlas_kind;
+    s->h = p->h;
+    s->at = p->at;
+    s->kn = p->kn;
+    s->cn = p->cn;
+    memset(p, 0, sizeof *p);
+    osdm_status st;
+    double t0 = now_s();
+    osdm_patch_options po = {s->chart_faces, threads};
+    if ((st = osdm_patch_table_create(s->m, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
+    double t1 = now_s();
+    if ((st = finish_figures(s, err))) goto fail;
+    osdm_spline_info *in = &s->info;
+    in->seconds_patches = t1 - t0;
+    *out = s;
+    return OSDM_OK;
+fail:
+    osdm_spline_destroy(s);
+    return st;
+}
+
+osdm_spline_options osdm_spline_used_options(const osdm_spline *s)
+{
+    osdm_spline_options o;
+    osdm_spline_options_default(&o);
+    o.degree = s->degree;
+    o.atlas = (osdm_atlas_kind)s->atlas_kind;
+    o.knot_fraction = s->knot_fraction;
+    o.chart_faces = s->chart_faces;
+    return o;
+}

@@ -41,6 +41,20 @@ foreach(src ${OSDM_CLI_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_test(NAME ${name} COMMAND sh ${src} $<TARGET_FILE:osdm> ${OSDM_SHARED_MESHES} ${PROJECT_SOURCE_DIR})
 endforeach()
+# valgrind memcheck on `osdm demo --quick` (tests/valgrind_demo.sh): only without the
+# sanitizers (valgrind and ASan do not mix) and where the demo is built; exit 77 (no
+# valgrind installed) is reported as skipped.
+if(NOT OSDM_SANITIZE AND TARGET osdm_compare)
+  add_test(NAME valgrind_demo
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_demo.sh $<TARGET_FILE:osdm> ${OSDM_SHARED_MESHES} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(valgrind_demo PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+# cli_report_chromium: the compare report in headless Chromium; exit 77 (no chromium
+# installed) is reported as skipped; without the comparison harness it is disabled.
+set_tests_properties(cli_report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+if(NOT TARGET osdm_compare)
+  set_tests_properties(cli_report_chromium PROPERTIES DISABLED TRUE)
+endif()
 if(OSDM_SANITIZE AND TEST cli_install)
   # The installed libraries are instrumented: the consumer must link the runtimes too.
   set_tests_properties(cli_install PROPERTIES ENVIRONMENT "OSDM_CONSUMER_FLAGS=-fsanitize=address,undefined")

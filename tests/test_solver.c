@@ -252,6 +252,9 @@ static void expect_numerical(int n, const trip *t, const char *what, const char 
     assert_int_equal(st, OSDM_ERR_NUMERICAL);
     assert_null(s);
     if (needle) assert_non_null(strstr(err.message, needle));
+    /* either documented message (solver.h): a singular matrix's last pivot is roundoff of either sign */
+    else assert_true(strstr(err.message, "not positive definite (pivot") ||
+                     strstr(err.message, "singular to working precision (pivot"));
 }
 
 static void test_indefinite(void **state)

@@ -11,6 +11,7 @@
 #endif
 
 #include "osd_manifold/meshFile.h"
+#include "osdm/osdm_spline_io.h"
 #include "osdm_cli.h"
 #include "osdm_cmp_cli.h"
 
@@ -23,6 +24,9 @@ static const char usage_text[] =
     "  eval MESH --coords FILE|- evaluate the spline at lines 'face u v': P Du Dv Duu Duv Dvv (18 numbers)\n"
     "  tessellate MESH --rate R -o OUT.obj|OUT.ply\n"
     "                            uniform tessellation, R segments per edge, welded, with normals\n"
+    "  build MESH -o OUT.osdm    save the spline (everything evaluation needs, checksummed): eval,\n"
+    "                            tessellate and info take OUT.osdm for MESH and load it instead of\n"
+    "                            building (spline options must then agree with the saved ones)\n"
     OSDM_CMP_USAGE_LINES
     "  bench MESH --spline-only [--rate R] [--json]\n"
     "                            the spline alone: throughput (P+Du+Dv, 1 and all threads), fast-path\n"
@@ -36,14 +40,22 @@ static const char usage_text[] =
     "  --knot-fraction F         knot cloud radius / distance to the nearest opposite edge (default 0.2)\n"
     "  --form-coefficients C,... the holomorphic form sum_i c_i (h_i + i *h_i) instead of the most\n"
     "                            uniform one (2g numbers per component; see info's conformal.coefficients)\n"
+    "  --max-faces N             refuse a mesh file with more than N faces (default 100000000),\n"
+    "  --max-vertices N          or N vertices (default 50000000), before allocating for them\n"
     "\n"
-    "MESH is an .obj, .off, .ply or .stl file. Face ids are triangle ids after fan triangulation;\n"
+    "MESH is an .obj, .off, .ply or .stl file, or a saved spline (osdm build; told by its first\n"
+    "bytes, not its name). Face ids are triangle ids after fan triangulation;\n"
     "(u, v) follow OpenSubdiv's triangle convention (corner 0 at (0,0), 1 at (1,0), 2 at (0,1)).\n"
     "Exit status: 0 success, 1 usage error, 2 invalid input, 3 numerical failure (or a face the\n"
     "spline does not cover yet, next to a singular point).\n";
 
 const char cli_common_help[] =
-    "  --degree 2|3  --atlas auto|holomorphic  --threads N  --knot-fraction F   (see 'osdm help')\n";
+    "  --degree 2|3  --atlas auto|holomorphic  --threads N  --knot-fraction F\n"
+    "  --form-coefficients C,...  --max-faces N  --max-vertices N   (see 'osdm help')\n";
+
+/* The read limits of --max-faces / --max-vertices: one command runs per process, and
+ * cli_load_mesh, called by every command after its options are parsed, reads them. */
+static osdm_read_limits cli_limits;
 
 void cli_options_init(cli_options *o)
 {
@@ -62,6 +74,7 @@ int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options
         long d = strtol(argv[++*i], &end, 10);
         if (*end || (d != 2 && d != 3)) return cli_usage_error("%s: --degree must be 2 or 3", cmd), -1;
         o->degree = (int)d;
+        o->degree_set = 1;
         return 1;
     }
     if (!strcmp(a, "--threads")) {
@@ -69,6 +82,16 @@ int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options
         long t = strtol(argv[++*i], &end, 10);
         if (*end || t < 1 || t > 4096) return cli_usage_error("%s: --threads must be a positive integer", cmd), -1;
         o->threads = (int)t;
+        return 1;
+    }
+    if (!strcmp(a, "--max-faces") || !strcmp(a, "--max-vertices")) {
+        int faces = !strcmp(a, "--max-faces");
+        if (!has) return cli_usage_error("%s: %s needs a value", cmd, a), -1;
+        const char *v = argv[++*i];
+        long long n = strtoll(v, &end, 10);
+        if (!*v || *end || n < 1) return cli_usage_error("%s: %s must be a positive integer", cmd, a), -1;
+        if (faces) cli_limits.max_faces = n;
+        else cli_limits.max_vertices = n;
         return 1;
     }
     if (!strcmp(a, "--knot-fraction")) {
@@ -119,6 +142,7 @@ int cli_parse_rest(const char *cmd, const char *help, const char *arg, cli_optio
 
 osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spline **out, osdm_error *err)
 {
+    if (cli_saved_mesh(m)) return cli_saved_spline(m, o, out, err); /* the mesh of a saved spline */
     osdm_spline_options so;
     osdm_spline_options_default(&so);
     so.degree = o->degree;
@@ -170,9 +194,13 @@ int cli_usage_error(const char *fmt, ...)
 osdm_status cli_load_mesh(const char *path, osdm_mesh **out, double *read_s, double *build_s,
                           osdm_error *err)
 {
+    if (osdm_spline_file_is_saved(path)) { /* a saved spline (osdm build), by its magic bytes */
+        if (build_s) *build_s = 0;
+        return cli_load_saved(path, &cli_limits, out, read_s, err);
+    }
     osdm_mesh_arrays a;
     double t0 = cli_now();
-    osdm_status st = osdm_read_mesh_file(path, NULL, &a, err);
+    osdm_status st = osdm_read_mesh_file(path, &cli_limits, &a, err);
     double t1 = cli_now();
     if (st) return st;
     osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
@@ -207,6 +235,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "uv")) return cmd_uv(argc - 2, argv + 2);
     if (!strcmp(cmd, "eval")) return cmd_eval(argc - 2, argv + 2);
     if (!strcmp(cmd, "tessellate")) return cmd_tessellate(argc - 2, argv + 2);
+    if (!strcmp(cmd, "build")) return cmd_build(argc - 2, argv + 2);
     if (!strcmp(cmd, "bench")) {
         int spline_only = 0;
         for (int i = 2; i < argc; ++i) spline_only |= !strcmp(argv[i], "--spline-only");

@@ -33,9 +33,11 @@ static const char bench_help[] =
     "  --rate R sets the point count to R*R*faces/2 when --points is not given.\n";
 
 static const char demo_help[] =
-    "usage: osdm demo [--out DIR] [--mesh MESH] [--threads N]\n"
+    "usage: osdm demo [--out DIR] [--mesh MESH] [--threads N] [--quick]\n"
     "  builds the spline on the bundled genus-2 mesh (data/eight.off), compares it with\n"
-    "  OpenSubdiv's Loop surface, renders both and writes DIR/index.html (default out/demo).\n";
+    "  OpenSubdiv's Loop surface, renders both and writes DIR/index.html (default out/demo).\n"
+    "  --quick  every step, on small sizes (2000 samples, rate 2, 2000 throughput points once,\n"
+    "           160 x 120 images): for checks such as the valgrind test, not for the figures\n";
 
 static int parse_int(const char *s, long lo, long hi, int *out)
 {
@@ -313,6 +315,13 @@ int cmd_demo(int argc, char **argv)
             out = argv[++i];
         } else if (!strcmp(argv[i], "--mesh") && i + 1 < argc) {
             mesh = argv[++i];
+        } else if (!strcmp(argv[i], "--quick")) {
+            o.samples = 2000;
+            o.rate = 2;
+            o.bench_points = 2000;
+            o.bench_repeats = 1;
+            o.render_width = 160;
+            o.render_height = 120;
         } else if (!strcmp(argv[i], "--threads") && i + 1 < argc) {
             if (!parse_int(argv[++i], 0, 1024, &o.threads)) return cli_usage_error("demo: --threads must be in 0..1024");
         } else {

@@ -11,10 +11,12 @@
 #include "topology.h"
 
 static const char info_help[] =
-    "usage: osdm info MESH [--json] [spline options]\n"
+    "usage: osdm info MESH [--json] [--no-timings] [spline options]\n"
     "  topology, and for closed components of genus >= 1 the holomorphic 1-form's\n"
     "  structure (singular points: its zeros; flipped faces; conformal figures) and the\n"
-    "  spline's: degree, control points, patches, knot validity, memory\n";
+    "  spline's: degree, control points, patches, knot validity, memory\n"
+    "  --no-timings  leave out the JSON's \"timings\" object (stage seconds, the only part that\n"
+    "                changes from run to run): the rest is the same for every run and --threads\n";
 
 static void add_conformal(cJSON *o, const osdm_mesh *m, const osdm_holomorphic *h)
 {
@@ -58,12 +60,15 @@ int cmd_info(int argc, char **argv)
 {
     cli_options co;
     cli_options_init(&co);
+    int no_timings = 0;
     for (int i = 0; i < argc; ++i) {
         int r = cli_parse_common("info", argc, argv, &i, &co);
         if (r < 0) return EXIT_USAGE;
         if (r > 0) continue;
         if (!strcmp(argv[i], "--json")) {
             co.json = 1;
+        } else if (!strcmp(argv[i], "--no-timings")) {
+            no_timings = 1;
         } else {
             r = cli_parse_rest("info", info_help, argv[i], &co);
             if (r < 0) return EXIT_USAGE;
@@ -153,11 +158,13 @@ int cmd_info(int argc, char **argv)
         cJSON_AddNumberToObject(o, "memory_bytes_per_patch", si.patches ? si.memory_bytes / si.patches : 0);
         cJSON_AddNumberToObject(o, "workspace_bytes_per_thread", si.workspace_bytes);
     }
-    cJSON *tm = cJSON_AddObjectToObject(o, "timings");
-    cJSON_AddNumberToObject(tm, "read", t_read);
-    cJSON_AddNumberToObject(tm, "validate", t_build);
-    cJSON_AddNumberToObject(tm, "homology", t_homology);
-    if (have_forms) {
+    cJSON *tm = no_timings ? NULL : cJSON_AddObjectToObject(o, "timings");
+    if (tm) {
+        cJSON_AddNumberToObject(tm, "read", t_read);
+        cJSON_AddNumberToObject(tm, "validate", t_build);
+        cJSON_AddNumberToObject(tm, "homology", t_homology);
+    }
+    if (tm && have_forms) {
         cJSON_AddNumberToObject(tm, "conformal", si.seconds_conformal);
         cJSON_AddNumberToObject(tm, "atlas", si.seconds_atlas);
         cJSON_AddNumberToObject(tm, "knots", si.seconds_knots);

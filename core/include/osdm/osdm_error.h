@@ -27,6 +27,8 @@ typedef enum osdm_status {
     OSDM_ERR_NONMANIFOLD_VERTEX = 20, /* a pinched vertex: its faces form several fans */
     OSDM_ERR_NONORIENTABLE = 21,    /* a component that admits no consistent orientation */
     OSDM_ERR_TOPOLOGY = 22,         /* valid mesh of a topology the method refuses (e.g. genus 0 for the holomorphic atlas) */
+    OSDM_ERR_VERSION = 23,          /* saved spline of another format version, byte order or type sizes */
+    OSDM_ERR_CHECKSUM = 24,         /* saved spline whose checksum does not match its contents (corrupted) */
     /* numerics */
     OSDM_ERR_NUMERICAL = 30,        /* indefinite or singular matrix, non-convergence, flipped charts, invalid knots */
     OSDM_ERR_NOT_EVALUABLE = 31     /* a point the surface does not cover */

@@ -1,0 +1,51 @@
+/* spline_parts.h (internal): an osdm_spline from parts made elsewhere (a saved spline,
+ * spline_io.c), and what saving one needs from a spline (spline.c implements both).
+ *
+ * The parts are exactly what the patch table is built from (mesh, atlas, knots,
+ * control net) plus the figures of the holomorphic form that osdm info prints;
+ * osdm_spline_assemble runs the last construction stage (osdm_patch_table_create,
+ * which also builds the singular-region fills) and fills the singular points and
+ * osdm_spline_info as osdm_spline_create does. An assembled spline has no homology
+ * basis, and its holomorphic form keeps only the figures (ncomp, stats,
+ * coefficients, vertex_order, face_flipped, singular points): omega, basis and
+ * conjugate are NULL. Its osdm_spline_info stage seconds are 0 except
+ * seconds_patches (the patch table just built). */
+#ifndef OSDM_INTERNAL_SPLINE_PARTS_H
+#define OSDM_INTERNAL_SPLINE_PARTS_H
+
+#include "osdm/osdm_io.h"
+#include "patch.h"
+
+typedef struct osdm_spline_parts {
+    osdm_mesh *mesh;        /* owned by the spline when owns_mesh, else borrowed (must outlive it) */
+    int owns_mesh;
+    int degree;
+    int atlas_kind;         /* osdm_atlas_kind the spline was asked for (AUTO or HOLOMORPHIC) */
+    int chart_faces;        /* effective faces per chart (> 0) */
+    double knot_fraction;
+    osdm_holomorphic h;
+    osdm_atlas at;
+    osdm_knots kn;
+    osdm_controlnet cn;
+} osdm_spline_parts;
+
+/* Frees whatever the parts own (the mesh only when owns_mesh) and zeroes them. */
+void osdm_spline_parts_free(osdm_spline_parts *p);
+
+/* Reads and checks a saved spline (osdm_spline_io.h) into parts that own their mesh;
+ * on failure the parts are empty. The _file form prefixes messages with the path. */
+osdm_status osdm_spline_parse(const void *buf, size_t size, const osdm_read_limits *limits, osdm_spline_parts *out,
+                              osdm_error *err);
+osdm_status osdm_spline_parse_file(const char *path, const osdm_read_limits *limits, osdm_spline_parts *out,
+                                   osdm_error *err);
+
+/* Builds the spline from the parts, taking ownership of all of them (the parts are
+ * zeroed on return, success or failure). threads: patch-table construction threads
+ * (0 = all); the result does not depend on it. */
+osdm_status osdm_spline_assemble(osdm_spline_parts *parts, int threads, osdm_spline **out, osdm_error *err);
+
+/* The options the spline was built with: degree, atlas, knot_fraction and the effective
+ * chart_faces (threads 0, no coefficients: the chosen ones are in the holomorphic form). */
+osdm_spline_options osdm_spline_used_options(const osdm_spline *s);
+
+#endif
