@@ -32,8 +32,13 @@ for cmd in info "eval --coords -" "tessellate --rate 1 -o $T/x.obj"; do
     expect 2 'header announces 1000000000 faces, more than the read limit of 100000000' \
         "$OSDM" $cmd "$T/huge.off" </dev/null
 done
-expect 2 'more than the read limit of 100000000' "$OSDM" info "$T/huge.ply"
-expect 2 'more than the read limit of 999' "$OSDM" info "$T/huge.ply" --max-faces 999
+# PLY is read through OpenMesh: a build without it refuses PLY files outright (checked too)
+if "$OSDM" info "$T/huge.ply" 2>&1 | grep -q 'needs a build with OpenMesh'; then
+    expect 2 'needs a build with OpenMesh' "$OSDM" info "$T/huge.ply"
+else
+    expect 2 'more than the read limit of 100000000' "$OSDM" info "$T/huge.ply"
+    expect 2 'more than the read limit of 999' "$OSDM" info "$T/huge.ply" --max-faces 999
+fi
 # limit above the announced count: refused because the file cannot hold that many faces
 expect 2 'header announces 3 vertices and 1000000000 faces: at least' \
     "$OSDM" info "$T/huge.off" --max-faces 1500000000
