@@ -141,9 +141,6 @@ static void measure(const char *name, fill_figures *F)
                 double e[18];
                 assert_int_equal(st_eval(&c, f, iu / 12.0, iv / 12.0, 0, e), 0);
                 F->nonfinite += !finite_eval(e);
-                if (getenv("FILL_DEBUG") && abs_mean_curvature(e) > 3 * F->h95)
-                    fprintf(stderr, "face %d fill %d (%d %d) |H| %.3g\n", f, pt->patch[pt->patch_of_face[f]].fillp, iu,
-                            iv, abs_mean_curvature(e));
                 F->h_near = fmax(F->h_near, abs_mean_curvature(e));
                 const int fp = pt->patch[pt->patch_of_face[f]].fillp;
                 if (fp >= 0) {
