@@ -10,6 +10,7 @@
 #include "osd_manifold/far/stencilTableFactory.h"
 #include "osd_manifold/far/topologyDescriptor.h"
 #include "osd_manifold/far/topologyRefinerFactory.h"
+#include "osdm/osdm_io.h"
 #include "osdm/osdm_spline.h"
 #include "test_osd_util.h"
 
@@ -495,6 +496,62 @@ void test_caller_corner_order(void **)
 
 } // namespace
 
+// Genus 2 (eight.off): faces at the singular points are MANIFOLD_FILL patches, in their own
+// arrays after the MANIFOLD_SPLINE ones, exactly the faces the core calls fill patches, and
+// EvaluateBasis through them equals the core's basis weights.
+void test_fill_patch_arrays(void **)
+{
+    char path[1024];
+    tm_shared_path("eight.off", path, sizeof path);
+    osdm_mesh_arrays ar;
+    osdm_error rerr;
+    assert_int_equal(osdm_read_off(path, NULL, &ar, &rerr), OSDM_OK);
+    Mesh m;
+    m.nv = ar.num_vertices;
+    m.nf = ar.num_faces;
+    m.pos.assign(ar.positions, ar.positions + 3 * ar.num_vertices);
+    m.sizes.assign(ar.face_sizes, ar.face_sizes + ar.num_faces);
+    int nidx = 0;
+    for (int f = 0; f < ar.num_faces; ++f) nidx += ar.face_sizes[f];
+    m.verts.assign(ar.face_vertices, ar.face_vertices + nidx);
+    osdm_mesh_arrays_free(&ar);
+    std::unique_ptr<Far::TopologyRefiner> r(osdtest::CreateRefiner(m));
+    assert_non_null(r.get());
+    Far::PatchTableFactory::Options po(3);
+    r->RefineAdaptive(po.GetRefineAdaptiveOptions());
+    std::unique_ptr<Far::PatchTable> t(Far::PatchTableFactory::Create(*r, po));
+    assert_non_null(t.get());
+    osdm_spline const *sp = r->GetSplineData()->GetSpline();
+    int fills = 0, core_fills = 0, seen_fill = 0;
+    for (int f = 0; f < m.nf; ++f) core_fills += osdm_spline_patch_type(sp, f) == OSDM_PATCH_FILL;
+    assert_true(core_fills > 0);
+    std::vector<double> w((size_t)osdm_spline_max_patch_size(sp) * 6), wc(w.size());
+    for (int a = 0; a < t->GetNumPatchArrays(); ++a) {
+        Far::PatchDescriptor d = t->GetPatchArrayDescriptor(a);
+        const bool fill = d.GetType() == Far::PatchDescriptor::MANIFOLD_FILL;
+        assert_true(fill || d.GetType() == Far::PatchDescriptor::MANIFOLD_SPLINE);
+        if (!fill) assert_false(seen_fill); // spline arrays first
+        seen_fill |= fill;
+        const int ncv = d.GetNumControlVertices();
+        for (int p = 0; p < t->GetNumPatches(a); ++p) {
+            int face = t->GetPatchParam(a, p).GetFaceId();
+            assert_int_equal(osdm_spline_patch_type(sp, face), fill ? OSDM_PATCH_FILL : OSDM_PATCH_SPLINE);
+            fills += fill;
+            if (!fill || p > 2) continue;
+            const Far::PatchMap pm(*t);
+            Far::PatchTable::PatchHandle const *hp = pm.FindPatch(face, 0.1, 0.2);
+            assert_non_null(hp);
+            t->EvaluateBasis(*hp, 0.1, 0.2, w.data(), w.data() + ncv, w.data() + 2 * ncv);
+            osdm_error err;
+            assert_int_equal(osdm_spline_evaluate_basis(sp, face, 0.1, 0.2, wc.data(), wc.data() + ncv,
+                                                        wc.data() + 2 * ncv, NULL, NULL, NULL, NULL, &err),
+                             OSDM_OK);
+            for (int k = 0; k < 3 * ncv; ++k) assert_true(std::fabs(w[(size_t)k] - wc[(size_t)k]) <= 1e-12);
+        }
+    }
+    assert_int_equal(fills, core_fills);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -508,6 +565,7 @@ int main(void)
         cmocka_unit_test(test_primvar_refiner),
         cmocka_unit_test(test_stencil_table_factory),
         cmocka_unit_test(test_caller_corner_order),
+        cmocka_unit_test(test_fill_patch_arrays),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -1,5 +1,6 @@
 // far/patchDescriptor.h: OsdManifold::Far::PatchDescriptor, OpenSubdiv's patch type
-// tag with one more type, MANIFOLD_SPLINE, and a per-descriptor control-vertex count.
+// tag with two more types, MANIFOLD_SPLINE and MANIFOLD_FILL (faces at singular points),
+// and a per-descriptor control-vertex count.
 //
 // A manifold-spline patch lists the control points of every face that shares a
 // vertex with its triangle, so its size depends on the valences around it (typically
@@ -33,12 +34,14 @@ public:
         GREGORY_BOUNDARY,
         GREGORY_BASIS,
         GREGORY_TRIANGLE,
-        MANIFOLD_SPLINE // osd_manifold: a DMS spline patch over a triangle; size per descriptor
+        MANIFOLD_SPLINE, // osd_manifold: a DMS spline patch over a triangle; size per descriptor
+        MANIFOLD_FILL    // osd_manifold: a face at a singular point: the spline blended with the
+                         // singular disk's fill (core/fill.h); size per descriptor
     };
 
     PatchDescriptor() : _type(NON_PATCH), _numCVs(-1) {}
     PatchDescriptor(int type) : _type((unsigned)type), _numCVs(GetNumControlVertices((Type)type)) {}
-    // osd_manifold: a descriptor with its own control-vertex count (MANIFOLD_SPLINE).
+    // osd_manifold: a descriptor with its own control-vertex count (MANIFOLD_SPLINE, MANIFOLD_FILL).
     PatchDescriptor(int type, int numControlVertices) : _type((unsigned)type), _numCVs((short)numControlVertices) {}
     PatchDescriptor(PatchDescriptor const &d) : _type(d._type), _numCVs(d._numCVs) {}
     PatchDescriptor &operator=(PatchDescriptor const &d) {
@@ -51,7 +54,7 @@ public:
     static inline bool IsAdaptive(Type type) { return type > TRIANGLES; }
     bool IsAdaptive() const { return IsAdaptive(GetType()); }
 
-    // The fixed size of OpenSubdiv's types; -1 for NON_PATCH and MANIFOLD_SPLINE
+    // The fixed size of OpenSubdiv's types; -1 for NON_PATCH, MANIFOLD_SPLINE and MANIFOLD_FILL
     // (whose size is per descriptor: use the member function).
     static inline short GetNumControlVertices(Type t);
     static inline short GetNumFVarControlVertices(Type t) { return GetNumControlVertices(t); }
@@ -70,8 +73,8 @@ public:
     void print() const {
         static char const *names[] = {"NON_PATCH", "POINTS", "LINES", "QUADS", "TRIANGLES", "LOOP",
                                       "REGULAR", "GREGORY", "GREGORY_BOUNDARY", "GREGORY_BASIS",
-                                      "GREGORY_TRIANGLE", "MANIFOLD_SPLINE"};
-        std::printf("    type %s, %d control vertices\n", _type <= MANIFOLD_SPLINE ? names[_type] : "?", _numCVs);
+                                      "GREGORY_TRIANGLE", "MANIFOLD_SPLINE", "MANIFOLD_FILL"};
+        std::printf("    type %s, %d control vertices\n", _type <= MANIFOLD_FILL ? names[_type] : "?", _numCVs);
     }
 
 private:

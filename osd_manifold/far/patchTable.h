@@ -1,9 +1,11 @@
 // far/patchTable.h: OsdManifold::Far::PatchTable, OpenSubdiv's patch container with
 // the same accessors, holding one manifold-spline patch per evaluable base triangle.
 //
-// - Arrays: patches are grouped by their true control-vertex count, one array per
-//   count (ascending), each with a MANIFOLD_SPLINE descriptor of that size; within
-//   an array, patches are in triangle order.
+// - Arrays: patches are grouped by type and true control-vertex count: first the
+//   MANIFOLD_SPLINE arrays, one per count (ascending), then the MANIFOLD_FILL arrays
+//   (faces at singular points, the spline blended with the singular disk's fill,
+//   core/fill.h) likewise; within an array, patches are in triangle order. Both
+//   types evaluate through EvaluateBasis alike.
 // - Patch vertices index the buffer [base vertices | local points]: the local points
 //   are the spline's control net (GetNumLocalPoints() of them), made from the base
 //   vertices by GetLocalPointStencilTable() (float) or

@@ -6,6 +6,7 @@
 #include "osd_manifold/far/splineData.h"
 
 #include <map>
+#include <utility>
 #include <new>
 
 namespace OsdManifold {
@@ -31,9 +32,13 @@ PatchTable *PatchTableFactory::Create(TopologyRefiner const &refiner, Options op
             for (int j = 0; j + 2 < k; ++j) selected[(size_t)(topo.faceFirstTriangle[(size_t)f] + j)] = 1;
         }
 
-        std::map<int, std::vector<int>> bySize; // size -> triangles
+        // (type, size) -> triangles: spline patches first, then fill patches, each by size
+        std::map<std::pair<int, int>, std::vector<int>> bySize;
         for (int t = 0; t < ntri; ++t)
-            if (selected[(size_t)t] && data->GetPatchSize(t) > 0) bySize[data->GetPatchSize(t)].push_back(t);
+            if (selected[(size_t)t] && data->GetPatchSize(t) > 0) {
+                int type = data->IsFillPatch(t) ? PatchDescriptor::MANIFOLD_FILL : PatchDescriptor::MANIFOLD_SPLINE;
+                bySize[std::make_pair(type, data->GetPatchSize(t))].push_back(t);
+            }
 
         std::unique_ptr<PatchTable> table(new PatchTable());
         table->_data = data;
@@ -44,7 +49,8 @@ PatchTable *PatchTableFactory::Create(TopologyRefiner const &refiner, Options op
         table->_faceHandle.assign((size_t)ntri, none);
         for (auto const &kv : bySize) {
             PatchTable::PatchArray a;
-            a.desc = PatchDescriptor(PatchDescriptor::MANIFOLD_SPLINE, kv.first);
+            const int size = kv.first.second;
+            a.desc = PatchDescriptor(kv.first.first, size);
             a.numPatches = (int)kv.second.size();
             a.patchIndex = (int)table->_paramTable.size();
             a.vertIndex = (int)table->_patchVerts.size();
@@ -56,7 +62,7 @@ PatchTable *PatchTableFactory::Create(TopologyRefiner const &refiner, Options op
                 h.patchIndex = (int)table->_paramTable.size();
                 h.vertIndex = (int)table->_patchVerts.size();
                 int const *cvs = data->GetPatchControlPoints(t);
-                for (int j = 0; j < kv.first; ++j) table->_patchVerts.push_back(nb + cvs[j]);
+                for (int j = 0; j < size; ++j) table->_patchVerts.push_back(nb + cvs[j]);
                 PatchParam p;
                 p.Set(t, 0, 0, 0, false, 0, 0, true);
                 table->_paramTable.push_back(p);

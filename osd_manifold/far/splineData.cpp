@@ -104,11 +104,13 @@ std::shared_ptr<SplineData> SplineData::Create(Input const &in, std::string *mes
 
     d->_patchSize.resize((size_t)d->_ntri);
     d->_patchCvs.resize((size_t)d->_ntri);
+    d->_patchFill.resize((size_t)d->_ntri);
     for (int t = 0; t < d->_ntri; ++t) {
         int const *cvs = nullptr;
         int n = osdm_spline_patch_vertices(d->_spline, t, &cvs);
         d->_patchSize[(size_t)t] = n > 0 ? n : 0;
         d->_patchCvs[(size_t)t] = n > 0 ? cvs : nullptr;
+        d->_patchFill[(size_t)t] = osdm_spline_patch_type(d->_spline, t) == OSDM_PATCH_FILL;
         d->_maxPatch = std::max(d->_maxPatch, n);
     }
     d->buildTopology(in);

@@ -50,6 +50,8 @@ public:
     // The patch of triangle t: control points (indices into the control net), its size; 0 if not evaluable.
     int GetPatchSize(int t) const { return _patchSize[(size_t)t]; }
     int const *GetPatchControlPoints(int t) const { return _patchCvs[(size_t)t]; }
+    // 1 if triangle t's patch is a fill patch (at a singular point, core/fill.h), else 0.
+    int IsFillPatch(int t) const { return _patchFill[(size_t)t]; }
 
     // Control-point stencils over base vertices (CSR, the core's arrays).
     int const *GetStencilOffsets() const { return _stOffsets; }
@@ -127,6 +129,7 @@ private:
     int _nv = 0, _ntri = 0, _ncp = 0, _maxPatch = 0, _degree = 0;
     std::vector<int> _patchSize;
     std::vector<int const *> _patchCvs;
+    std::vector<unsigned char> _patchFill;
     std::vector<signed char> _perm; // per triangle: -1 identity, else an index into the permutation table
     int const *_stOffsets = nullptr, *_stIndices = nullptr;
     double const *_stWeights = nullptr;

@@ -116,7 +116,8 @@ bool EvalPatchesKernel(const float *src, BufferDescriptor const &srcDesc, OutBuf
                 for (int a = 0; a < 6; ++a)
                     if (w[a])
                         for (int k = 0; k < 3; ++k) w[a][k] = lw[a][k];
-            } else if (array.spline && array.GetPatchType() == Far::PatchDescriptor::MANIFOLD_SPLINE) {
+            } else if (array.spline && (array.GetPatchType() == Far::PatchDescriptor::MANIFOLD_SPLINE ||
+                                        array.GetPatchType() == Far::PatchDescriptor::MANIFOLD_FILL)) {
                 if (array.spline != spline) { // a table mixing splines: rare, take a lease for it
                     Far::internal::SplineData::Lease other = array.spline->Acquire();
                     good = array.spline->EvaluateBasis(other, patchParamBuffer[coord.handle.patchIndex].GetFaceId(),
