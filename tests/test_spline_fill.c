@@ -1,11 +1,12 @@
 /* test_spline_fill.c: singular regions (issue 5, DESIGN 4.5 and 4.9) on the
- * closed dev meshes of genus 2, 3 and 4: every point of every evaluable face evaluates to finite
- * values (eight.off: every face); partition of unity of the fill patches' basis; the fill's
- * rim (r = r2, where the blend starts, and r = r1, where the spline stops)
- * crossed with one-sided limits: position gap / diagonal and normal jump;
- * the star's edges inside the fill; no curvature spike (max |H| in and near
- * the fills against the 95th percentile of |H| over the surface: reported, not
- * met yet); and the share of area inside the fills. */
+ * closed dev meshes of genus 2, 3 and 4: every point of every face evaluates to
+ * finite values; partition of unity of the fill patches' basis; the fills' rims
+ * (r = r1, where the spline stops, and r = r2, where the blend ends) crossed with
+ * one-sided limits: position gap / diagonal and normal jump; the star's edges
+ * inside the fill; curvature (max |H| in and near the fills against the 95th
+ * percentile of |H| over the surface: reported, the issue's 3 x not met yet); the
+ * share of area inside the fills; and that the sector rule matters (the full star
+ * of a zero covers the plane twice: its basis sums to 2 where the sector's sums to 1). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -292,10 +293,109 @@ static void test_fertility(void **s)
     check("fertility.off", 6, 1, 0, 0.02);
 }
 
+/* Sum of the DMS basis of `faces` (a development of the star of cone ci from its face si,
+ * knots carried as the patch table does) at chart point x of face si. */
+static double star_basis_sum(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *kn, const osdm_cones *C,
+                             int ci, int si, const int *faces, int nf, const double x[2])
+{
+    const int n = kn->degree, f0 = C->face[C->cone[ci].off + si];
+    osdm_rigid2 maps[64];
+    osdm_error err;
+    assert_int_equal(osdm_atlas_develop(m, a, f0, faces, nf, maps, &err), OSDM_OK);
+    int vid[192], nv = 0, tri[192];
+    double verts[384], knots[384 * OSDM_DMS_MAX_DEGREE];
+    for (int i = 0; i < nf; ++i)
+        for (int k = 0; k < 3; ++k) {
+            int v = m->tri[3 * faces[i] + k], j = 0;
+            while (j < nv && vid[j] != v) ++j;
+            if (j == nv) {
+                double cl[2 * (OSDM_DMS_MAX_DEGREE + 1)];
+                osdm_knots_of_vertex(m, a, kn, 3 * faces[i] + k, &maps[i], cl);
+                vid[nv] = v;
+                verts[2 * nv] = cl[0];
+                verts[2 * nv + 1] = cl[1];
+                memcpy(knots + 2 * n * nv, cl + 2, sizeof(double) * 2 * (size_t)n);
+                ++nv;
+            }
+            tri[3 * i + k] = j;
+        }
+    osdm_dms_desc d = {n, nv, verts, nf, tri, knots};
+    osdm_dms_domain *dom = NULL;
+    osdm_dms_workspace *ws = NULL;
+    assert_int_equal(osdm_dms_domain_create(&d, &dom, &err), OSDM_OK);
+    assert_int_equal(osdm_dms_workspace_create(dom, &ws, &err), OSDM_OK);
+    int all[64];
+    for (int i = 0; i < nf; ++i) all[i] = i;
+    const int nc = osdm_dms_num_coefs(n);
+    double *vals = malloc(sizeof(double) * 6 * (size_t)nf * nc), sum = 0;
+    assert_int_equal(osdm_dms_eval_faces(dom, nf, all, x, 0, vals, ws, &err), OSDM_OK);
+    for (int i = 0; i < nf * nc; ++i) sum += vals[6 * i];
+    free(vals);
+    osdm_dms_workspace_destroy(ws);
+    osdm_dms_domain_destroy(dom);
+    return sum;
+}
+
+/* The sector rule matters (issue 5): near a zero of order 1 (total angle 4 pi), the basis of
+ * the star's faces developed by the sector rule sums to 1; developing the full star, which
+ * covers the plane twice, does not. Points at 1.5 .. 3 rho_z from the cone in each star face
+ * (there only the star's faces reach). */
+static void test_sector_rule_matters(void **st)
+{
+    (void)st;
+    osdm_mesh *m = st_load_shared("eight.off");
+    assert_non_null(m);
+    st_spline c;
+    assert_int_equal(st_build(&c, m, 3, 0), 0);
+    const osdm_atlas *a = osdm_spline_atlas(c.s);
+    const osdm_knots *kn = osdm_spline_knots(c.s);
+    const osdm_cones *C = &c.pt->cones;
+    assert_true(C->ncones >= 1);
+    double worst_sector = 0, least_full = INFINITY;
+    for (int ci = 0; ci < C->ncones; ++ci) {
+        const osdm_cone *cz = &C->cone[ci];
+        assert_int_equal(cz->order, 1);
+        assert_true(cz->nfaces <= 64);
+        for (int si = 0; si < cz->nfaces; ++si) {
+            const int f0 = C->face[cz->off + si], cc = C->corner[cz->off + si];
+            int ring[256], sector[64], ns = 0, nr = osdm_cones_face_ring(m, C, f0, ring, 256);
+            for (int i = 0; i < nr; ++i)
+                for (int j = 0; j < cz->nfaces; ++j)
+                    if (C->face[cz->off + j] == ring[i]) sector[ns++] = ring[i];
+            assert_true(ns < cz->nfaces); /* the rule drops faces */
+            const double *q = a->corner + 6 * f0, rho = kn->rho[cz->vertex];
+            const double *z = q + 2 * cc, *qa = q + 2 * ((cc + 1) % 3), *qb = q + 2 * ((cc + 2) % 3);
+            for (int k = 0; k < 4; ++k) {
+                double r = rho * (1.5 + 0.5 * k), da[2] = {qa[0] - z[0], qa[1] - z[1]}, db[2] = {qb[0] - z[0], qb[1] - z[1]};
+                double dx = da[0] / hypot(da[0], da[1]) + db[0] / hypot(db[0], db[1]);
+                double dy = da[1] / hypot(da[0], da[1]) + db[1] / hypot(db[0], db[1]), dl = hypot(dx, dy);
+                double x[2] = {z[0] + r * dx / dl, z[1] + r * dy / dl}; /* on the bisector */
+                worst_sector = fmax(worst_sector, fabs(star_basis_sum(m, a, kn, C, ci, si, sector, ns, x) - 1));
+                int full[64];
+                for (int j = 0; j < cz->nfaces; ++j) full[j] = C->face[cz->off + j];
+                /* the full star, developed from f0 (face order does not matter to the development) */
+                for (int j = 0; j < cz->nfaces; ++j)
+                    if (full[j] == f0) {
+                        full[j] = full[0];
+                        full[0] = f0;
+                    }
+                least_full = fmin(least_full, fabs(star_basis_sum(m, a, kn, C, ci, si, full, cz->nfaces, x) - 1));
+            }
+        }
+    }
+    print_message("eight.off: star basis at 1.5-3 rho from the zeros: sector rule |sum - 1| <= %.1e; full star "
+                  "|sum - 1| >= %.2f\n", worst_sector, least_full);
+    assert_true(worst_sector <= 1e-12);
+    assert_true(least_full >= 0.5);
+    st_free(&c);
+    osdm_mesh_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_eight),
+        cmocka_unit_test(test_sector_rule_matters),
         cmocka_unit_test(test_3holes),
         cmocka_unit_test(test_fertility),
     };
