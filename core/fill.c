@@ -143,38 +143,6 @@ int osdm_cones_face_ring(const osdm_mesh *m, const osdm_cones *c, int t, int *fa
 
 /* ------------------------------------------------------------------ geometry */
 
-void osdm_fill_geom_init(osdm_fill_geom *g, const double q[6], int corner, double theta, double alpha, int k,
-                         double rho)
-{
-    memset(g, 0, sizeof *g);
-    const int c = corner;
-    g->order = k;
-    g->z[0] = q[2 * c];
-    g->z[1] = q[2 * c + 1];
-    double ea[2] = {q[2 * ((c + 1) % 3)] - g->z[0], q[2 * ((c + 1) % 3) + 1] - g->z[1]};
-    double eb[2] = {q[2 * ((c + 2) % 3)] - g->z[0], q[2 * ((c + 2) % 3) + 1] - g->z[1]};
-    double la = hypot(ea[0], ea[1]), lb = hypot(eb[0], eb[1]);
-    g->ea[0] = ea[0] / la;
-    g->ea[1] = ea[1] / la;
-    g->theta = theta;
-    g->rho = rho;
-    g->ra = OSDM_FILL_RA * rho;
-    g->rb = OSDM_FILL_RB * rho;
-    osdm_fill_geom_set_radii(g, OSDM_FILL_R1 * rho, OSDM_FILL_R2 * rho);
-    const double p = 1.0 / (k + 1);
-    const double lam = pow(g->rb, p - 1);
-    /* L [ea eb] = [A B] */
-    double A[2] = {lam * la * cos(theta * p), lam * la * sin(theta * p)};
-    double B[2] = {lam * lb * cos((theta + alpha) * p), lam * lb * sin((theta + alpha) * p)};
-    double det = ea[0] * eb[1] - ea[1] * eb[0];
-    /* inverse of [ea eb] = [[eb1, -eb0], [-ea1, ea0]] / det */
-    double i00 = eb[1] / det, i01 = -eb[0] / det, i10 = -ea[1] / det, i11 = ea[0] / det;
-    g->lin[0] = A[0] * i00 + B[0] * i10;
-    g->lin[1] = A[0] * i01 + B[0] * i11;
-    g->lin[2] = A[1] * i00 + B[1] * i10;
-    g->lin[3] = A[1] * i01 + B[1] * i11;
-}
-
 void osdm_fill_geom_init_outer(osdm_fill_geom *g, const double z[2], const double a[2], double theta, int k,
                                double rho)
 {
@@ -190,6 +158,28 @@ void osdm_fill_geom_init_outer(osdm_fill_geom *g, const double z[2], const doubl
     g->ra = OSDM_FILL_RA * rho;
     g->rb = OSDM_FILL_RB * rho;
     osdm_fill_geom_set_radii(g, OSDM_FILL_R1 * rho, OSDM_FILL_R2 * rho);
+}
+
+void osdm_fill_geom_init(osdm_fill_geom *g, const double q[6], int corner, double theta, double alpha, int k,
+                         double rho)
+{
+    const int c = corner;
+    const double *z = q + 2 * c, *qa = q + 2 * ((c + 1) % 3), *qb = q + 2 * ((c + 2) % 3);
+    osdm_fill_geom_init_outer(g, z, qa, theta, k, rho);
+    /* the piecewise linear map of this face: L [ea eb] = [A B] */
+    double ea[2] = {qa[0] - z[0], qa[1] - z[1]}, eb[2] = {qb[0] - z[0], qb[1] - z[1]};
+    double la = hypot(ea[0], ea[1]), lb = hypot(eb[0], eb[1]);
+    const double p = 1.0 / (k + 1);
+    const double lam = pow(g->rb, p - 1);
+    double A[2] = {lam * la * cos(theta * p), lam * la * sin(theta * p)};
+    double B[2] = {lam * lb * cos((theta + alpha) * p), lam * lb * sin((theta + alpha) * p)};
+    double det = ea[0] * eb[1] - ea[1] * eb[0];
+    /* inverse of [ea eb] = [[eb1, -eb0], [-ea1, ea0]] / det */
+    double i00 = eb[1] / det, i01 = -eb[0] / det, i10 = -ea[1] / det, i11 = ea[0] / det;
+    g->lin[0] = A[0] * i00 + B[0] * i10;
+    g->lin[1] = A[0] * i01 + B[0] * i11;
+    g->lin[2] = A[1] * i00 + B[1] * i10;
+    g->lin[3] = A[1] * i01 + B[1] * i11;
 }
 
 void osdm_fill_geom_set_radii(osdm_fill_geom *g, double r1, double r2)
