@@ -122,9 +122,7 @@ static int lay_out_corner(double a, double b, double c, double *x, double *y)
     return 1;
 }
 
-/* The rigid map from face(g)'s frame into face(h)'s frame (g = twin h) taking
- * the shared edge's endpoints onto each other. */
-static osdm_rigid2 rigid_across(const osdm_atlas *a, int h, int g)
+osdm_rigid2 osdm_atlas_rigid_across(const osdm_atlas *a, int h, int g)
 {
     int t = h / 3, u = g / 3;
     const double *p0 = a->corner + 6 * t + 2 * (h % 3), *p1 = a->corner + 6 * t + 2 * ((h % 3 + 1) % 3);
@@ -191,7 +189,7 @@ osdm_status osdm_atlas_from_metric(const osdm_mesh *m, const double *edge_length
         out->to_face[hh] = osdm_rigid2_identity();
         if (!out->in_domain[hh / 3]) continue;
         if (g >= 0 && out->in_domain[g / 3]) {
-            out->to_face[hh] = rigid_across(out, hh, g);
+            out->to_face[hh] = osdm_atlas_rigid_across(out, hh, g);
         } else {
             boundary[m->tri[hh]] = 1;
             boundary[m->tri[osdm_he_next(hh)]] = 1;

@@ -67,6 +67,11 @@ osdm_status osdm_atlas_from_metric(const osdm_mesh *m, const double *edge_length
                                    const int *vertex_order, osdm_atlas *out, osdm_error *err);
 void osdm_atlas_free(osdm_atlas *a);
 
+/* The rigid map from face(g)'s frame into face(h)'s frame (g = twin h, two faces of
+ * one edge, their corners already laid out) taking the shared edge's endpoints onto
+ * each other: rotation from the two edge directions, translation matching the midpoints. */
+osdm_rigid2 osdm_atlas_rigid_across(const osdm_atlas *a, int h, int g);
+
 /* Lays the neighbourhood of each singular point (vertex[i], order[i] >= 1) of a
  * translation atlas out again as one clean cone of angle 2 pi (order + 1) at that
  * vertex or a neighbour (singular_layout.c; vertex[i] is updated to the cone's

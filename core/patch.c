@@ -27,12 +27,14 @@ const char *osdm_patch_reason_text(int reason)
 {
     switch (reason) {
     case OSDM_PATCH_OK: return "evaluable";
-    case OSDM_PATCH_NOT_COVERED: return "its component has no atlas yet (genus 0 or open: the cone metric comes later)";
+    case OSDM_PATCH_NOT_COVERED: return "its component has no atlas";
     case OSDM_PATCH_SINGULAR_CORNER: return "a corner is a singular point of the atlas";
     case OSDM_PATCH_FLIPPED_RING: return "a neighbouring face has a flipped chart (a zero of the form inside it)";
     case OSDM_PATCH_INVALID_KNOTS: return "a neighbouring face has degenerate knot triangles";
     case OSDM_PATCH_RING_LIMIT: return "too many faces around it";
     case OSDM_PATCH_DEVELOPMENT: return "its neighbourhood does not develop into the plane";
+    case OSDM_PATCH_NO_FILL: return "it touches a cone whose singular disk could not be filled";
+    case OSDM_PATCH_BOUNDARY: return "a corner is on the boundary of the spline's domain (no phantom strip there)";
     }
     return "unknown reason";
 }
@@ -188,6 +190,7 @@ static unsigned char face_reason(const osdm_mesh *m, const osdm_atlas *a, const 
     const int cone = osdm_cones_of_face(m, cones, t, NULL, NULL);
     for (int c = 0; c < 3; ++c) {
         int v = m->tri[3 * t + c];
+        if (m->twin[m->vert_he[v]] < 0) return OSDM_PATCH_BOUNDARY; /* its star is not whole */
         if (a->vertex_order[v] != 0 && (cone < 0 || cones->cone[cone].vertex != v)) return OSDM_PATCH_SINGULAR_CORNER;
     }
     int ring[OSDM_PATCH_MAX_RING];

@@ -65,7 +65,8 @@ typedef enum osdm_patch_reason {
     OSDM_PATCH_INVALID_KNOTS = 4,   /* a ring face has a degenerate or reversed Delta^J_beta */
     OSDM_PATCH_RING_LIMIT = 5,      /* more ring faces than OSDM_PATCH_MAX_RING */
     OSDM_PATCH_DEVELOPMENT = 6,     /* the ring does not develop into one consistent planar domain */
-    OSDM_PATCH_NO_FILL = 7          /* it touches a cone whose star could not all be made into patches */
+    OSDM_PATCH_NO_FILL = 7,         /* it touches a cone whose star could not all be made into patches */
+    OSDM_PATCH_BOUNDARY = 8         /* a corner is on the domain mesh's boundary (outside the phantom strip, phantom.h) */
 } osdm_patch_reason;
 
 /* One line of text for a reason ("a corner is a singular point", ...). */

@@ -1,22 +1,28 @@
-/* spline.c: osdm_spline: construction (homology, holomorphic form, atlas, knots,
- * control net, patch table), accessors, control values, basis weights of one
- * point, singular points and figures (osdm_spline.h). Batched evaluation is in
- * eval.c. */
+/* spline.c: osdm_spline: construction (homology, holomorphic form or flat cone
+ * metric per component, atlas, phantom strip, knots, control net, patch table),
+ * accessors, control values, basis weights of one point, singular points and
+ * figures (osdm_spline.h). Batched evaluation is in eval.c. */
 #include <math.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "conemetric.h"
 #include "error.h"
 #include "patch.h"
+#include "phantom.h"
 #include "spline_parts.h"
 
 #define SPLINE_PI 3.14159265358979323846
 #define SPLINE_POOL 64 /* evaluation workspaces kept warm between calls */
 
 struct osdm_spline {
-    const osdm_mesh *m;
+    const osdm_mesh *m;     /* the input mesh: faces and base vertices of the API */
+    const osdm_mesh *dm;    /* the domain mesh the atlas and everything after it live on: m, or ph.dm */
+    osdm_phantom ph;        /* the phantom strip beyond m's boundary (empty without one) */
+    int ncones;             /* singular points of the cone-metric atlas */
+    osdm_spline_singular_point *cones;
     osdm_mesh *owned_mesh;  /* a loaded spline's own copy of its mesh (spline_parts.h), else NULL */
     int chart_faces, atlas_kind; /* as built (osdm_spline_used_options) */
     int degree;
@@ -68,6 +74,8 @@ void osdm_spline_destroy(osdm_spline *s)
     osdm_atlas_free(&s->at);
     osdm_holomorphic_free(&s->h);
     osdm_homology_free(&s->hb);
+    osdm_phantom_free(&s->ph);
+    free(s->cones);
     free(s->sing);
     osdm_mesh_destroy(s->owned_mesh);
     free(s);
@@ -76,16 +84,29 @@ void osdm_spline_destroy(osdm_spline *s)
 /* The singular points and the figures of a spline whose stages are all built. */
 static osdm_status finish_figures(osdm_spline *s, osdm_error *err)
 {
-    s->nsing = s->h.nsing;
+    s->nsing = s->h.nsing + s->ncones;
     s->sing = calloc((size_t)(s->nsing > 0 ? s->nsing : 1), sizeof *s->sing);
     if (!s->sing) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-    for (int i = 0; i < s->nsing; ++i) {
+    for (int i = 0; i < s->h.nsing; ++i) {
         s->sing[i].vertex = s->h.sing[i].vertex;
         s->sing[i].order = s->h.sing[i].order;
         s->sing[i].component = s->h.sing[i].component;
         s->sing[i].cone_angle = 2 * SPLINE_PI * (s->h.sing[i].order + 1);
     }
+    for (int i = 0; i < s->ncones; ++i) s->sing[s->h.nsing + i] = s->cones[i];
     osdm_spline_info *in = &s->info;
+    /* components by atlas: the holomorphic form's, the rest of those the atlas covers */
+    int *covered = calloc((size_t)s->m->ncomp + 1, sizeof *covered);
+    if (!covered) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int t = 0; t < s->m->nf; ++t) covered[s->m->tri_comp[t]] |= s->at.in_domain[t];
+    in->holomorphic_components = s->h.ncomp;
+    in->cone_components = -s->h.ncomp;
+    in->uncovered_components = 0;
+    for (int c = 0; c < s->m->ncomp; ++c) {
+        in->cone_components += covered[c] != 0;
+        in->uncovered_components += covered[c] == 0;
+    }
+    free(covered);
     in->degree = s->degree;
     in->control_points = s->cn.ncp;
     in->patches = s->pt.npatches;
@@ -96,9 +117,121 @@ static osdm_status finish_figures(osdm_spline *s, osdm_error *err)
     in->knot_fraction = s->knot_fraction;
     in->core_area_fraction = s->pt.area > 0 ? s->pt.core_area / s->pt.area : 0;
     in->charts = s->pt.ncharts;
-    in->memory_bytes = (double)(s->pt.bytes + osdm_controlnet_bytes(&s->cn, s->m));
+    in->memory_bytes = (double)(s->pt.bytes + osdm_controlnet_bytes(&s->cn, s->dm));
+    in->phantom_faces = s->ph.nphantom_faces;
+    in->boundary_weak_vertices = s->ph.weak_vertices;
     in->memory_bytes_graph = (double)s->pt.graph_bytes;
     in->workspace_bytes = (double)s->pt.workspace_bytes;
+    return OSDM_OK;
+}
+
+/* The holomorphic atlas's singular points laid out again as clean cones (atlas.h). */
+static osdm_status regularize(osdm_spline *s, osdm_error *err)
+{
+    int *sv = malloc(sizeof(int) * (size_t)(2 * s->h.nsing + 1));
+    if (!sv) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int i = 0; i < s->h.nsing; ++i) {
+        sv[i] = s->h.sing[i].vertex;
+        sv[s->h.nsing + i] = s->h.sing[i].order;
+    }
+    osdm_status st = osdm_atlas_regularize_singular(s->m, &s->at, sv, sv + s->h.nsing, s->h.nsing, NULL, err);
+    for (int i = 0; i < s->h.nsing; ++i) s->h.sing[i].vertex = sv[i]; /* where the cone went */
+    free(sv);
+    return st;
+}
+
+/* The flat cone-metric atlas (conemetric.h) on the components the holomorphic atlas
+ * does not cover (all of them when there is none), merged into s->at. */
+static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err)
+{
+    const osdm_mesh *m = s->m;
+    unsigned char *dom = NULL;
+    if (have_holo) {
+        dom = malloc((size_t)m->nf + 1);
+        if (!dom) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        for (int t = 0; t < m->nf; ++t) dom[t] = !s->at.in_domain[t];
+    }
+    osdm_atlas ca;
+    osdm_cone_report rep;
+    osdm_status st = osdm_atlas_from_cone_metric(m, dom, NULL, &ca, &rep, err);
+    free(dom);
+    if (st == OSDM_ERR_TOPOLOGY) { /* only closed genus-0 components left */
+        osdm_cone_report_free(&rep);
+        if (have_holo) return OSDM_OK;
+        return osdm_fail(err, OSDM_ERR_TOPOLOGY,
+                         "spline: nothing to cover: closed genus-0 surfaces are not supported yet (their atlas "
+                         "needs a removed vertex star and its fill)");
+    }
+    if (!st) {
+        s->info.cone_metric_residual = rep.solve.residual;
+        s->info.cone_metric_iterations = rep.solve.iterations;
+        s->cones = calloc((size_t)rep.ncones + 1, sizeof *s->cones);
+        if (!s->cones) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        for (int i = 0; !st && i < rep.ncones; ++i) {
+            osdm_spline_singular_point *c = &s->cones[s->ncones++];
+            c->vertex = rep.cone_vertex[i];
+            c->component = rep.cone_component[i];
+            c->cone_angle = rep.cone_angle[i];
+            c->order = (int)lround(rep.cone_angle[i] / (2 * SPLINE_PI)) - 1;
+        }
+    }
+    osdm_cone_report_free(&rep);
+    if (st) return st;
+    if (have_holo) {
+        st = osdm_atlas_merge_components(&s->at, &ca, m, err);
+        osdm_atlas_free(&ca);
+    } else {
+        s->at = ca;
+    }
+    return st;
+}
+
+/* Control-point stencils over the domain mesh's vertices made stencils over the input's:
+ * each phantom vertex replaced by its own stencil (phantom.h), equal indices merged. */
+static osdm_status compose_phantom_stencils(osdm_controlnet *cn, const osdm_phantom *ph, osdm_error *err)
+{
+    const int n = cn->stencil_offset[cn->ncp], nin = ph->nv_in;
+    size_t cap = 0;
+    for (int k = 0; k < n; ++k) {
+        int v = cn->stencil_index[k];
+        cap += v < nin ? 1 : (size_t)(ph->st_off[v - nin + 1] - ph->st_off[v - nin]);
+    }
+    int *off = malloc(sizeof(int) * (size_t)(cn->ncp + 1)), *idx = malloc(sizeof(int) * (cap + 1));
+    double *w = malloc(sizeof(double) * (cap + 1));
+    if (!off || !idx || !w) {
+        free(off);
+        free(idx);
+        free(w);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    int len = 0;
+    off[0] = 0;
+    for (int i = 0; i < cn->ncp; ++i) {
+        const int start = len;
+        for (int k = cn->stencil_offset[i]; k < cn->stencil_offset[i + 1]; ++k) {
+            const int v = cn->stencil_index[k];
+            const double wk = cn->stencil_weight[k];
+            const int j0 = v < nin ? 0 : ph->st_off[v - nin], j1 = v < nin ? 1 : ph->st_off[v - nin + 1];
+            for (int j = j0; j < j1; ++j) {
+                const int b = v < nin ? v : ph->st_idx[j];
+                const double wb = v < nin ? wk : wk * ph->st_w[j];
+                int q = start;
+                while (q < len && idx[q] != b) ++q;
+                if (q == len) {
+                    idx[len] = b;
+                    w[len++] = 0;
+                }
+                w[q] += wb;
+            }
+        }
+        off[i + 1] = len;
+    }
+    free(cn->stencil_offset);
+    free(cn->stencil_index);
+    free(cn->stencil_weight);
+    cn->stencil_offset = off;
+    cn->stencil_index = idx;
+    cn->stencil_weight = w;
     return OSDM_OK;
 }
 
@@ -119,9 +252,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     if (!(o.knot_fraction < 0.5))
         return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "spline: knot radius fraction %g not below 0.5",
                          o.knot_fraction);
-    if (o.atlas == OSDM_ATLAS_CONE)
-        return osdm_fail(err, OSDM_ERR_UNSUPPORTED, "spline: the cone-metric atlas is not implemented yet");
-    if (o.atlas != OSDM_ATLAS_AUTO && o.atlas != OSDM_ATLAS_HOLOMORPHIC)
+    if (o.atlas != OSDM_ATLAS_AUTO && o.atlas != OSDM_ATLAS_HOLOMORPHIC && o.atlas != OSDM_ATLAS_CONE)
         return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "spline: unknown atlas kind %d", (int)o.atlas);
     if (o.chart_faces < 0) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "spline: chart_faces %d < 0", o.chart_faces);
 
@@ -133,37 +264,46 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     s->knot_fraction = o.knot_fraction;
     s->chart_faces = o.chart_faces > 0 ? o.chart_faces : OSDM_PATCH_DEFAULT_CHART_FACES;
     s->atlas_kind = (int)o.atlas;
+    s->dm = mesh;
     osdm_status st;
     double t0 = now_s();
     if ((st = osdm_homology_compute(mesh, &s->hb, err))) goto fail;
     double t1 = now_s();
-    osdm_holomorphic_options ho = {OSDM_LAPLACIAN_AUTO, o.holomorphic_coefficients, o.num_holomorphic_coefficients};
-    if ((st = osdm_holomorphic_compute(mesh, &s->hb, &ho, &s->h, err))) goto fail;
+    /* which components take which atlas */
+    int nholo = 0, nother = 0;
+    for (int c = 0; c < mesh->ncomp; ++c) {
+        if (mesh->comp[c].boundary_loops == 0 && mesh->comp[c].genus >= 1) ++nholo;
+        else ++nother;
+    }
+    const int use_holo = o.atlas == OSDM_ATLAS_HOLOMORPHIC || (o.atlas == OSDM_ATLAS_AUTO && nholo > 0);
+    const int use_cone = o.atlas == OSDM_ATLAS_CONE || (o.atlas == OSDM_ATLAS_AUTO && nother > 0);
+    if (use_holo) {
+        osdm_holomorphic_options ho = {OSDM_LAPLACIAN_AUTO, o.holomorphic_coefficients,
+                                       o.num_holomorphic_coefficients};
+        if ((st = osdm_holomorphic_compute(mesh, &s->hb, &ho, &s->h, err))) goto fail;
+    }
     double t2 = now_s();
-    if ((st = osdm_atlas_from_holomorphic(mesh, &s->h, &s->at, err))) goto fail;
-    {
-        int *sv = malloc(sizeof(int) * (size_t)(2 * s->h.nsing + 1));
-        if (!sv) {
-            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-            goto fail;
-        }
-        for (int i = 0; i < s->h.nsing; ++i) {
-            sv[i] = s->h.sing[i].vertex;
-            sv[s->h.nsing + i] = s->h.sing[i].order;
-        }
-        st = osdm_atlas_regularize_singular(mesh, &s->at, sv, sv + s->h.nsing, s->h.nsing, NULL, err);
-        for (int i = 0; i < s->h.nsing; ++i) s->h.sing[i].vertex = sv[i]; /* where the cone went */
-        free(sv);
-        if (st) goto fail;
+    if (use_holo) {
+        if ((st = osdm_atlas_from_holomorphic(mesh, &s->h, &s->at, err))) goto fail;
+        if ((st = regularize(s, err))) goto fail;
+    }
+    if (use_cone && (st = add_cone_atlas(s, use_holo, err))) goto fail;
+    if ((st = osdm_phantom_extend(mesh, &s->at, &s->ph, err))) goto fail;
+    if (s->ph.dm) { /* the atlas and everything after it live on the domain mesh */
+        osdm_atlas_free(&s->at);
+        s->at = s->ph.at;
+        memset(&s->ph.at, 0, sizeof s->ph.at);
+        s->dm = s->ph.dm;
     }
     double t3 = now_s();
-    if ((st = osdm_knots_create_threads(mesh, &s->at, o.degree, o.knot_fraction, NULL, o.threads, &s->kn, err)))
+    if ((st = osdm_knots_create_threads(s->dm, &s->at, o.degree, o.knot_fraction, NULL, o.threads, &s->kn, err)))
         goto fail;
     double t4 = now_s();
-    if ((st = osdm_controlnet_create(mesh, &s->at, &s->kn, &s->cn, err))) goto fail;
+    if ((st = osdm_controlnet_create(s->dm, &s->at, &s->kn, &s->cn, err))) goto fail;
+    if (s->ph.dm && (st = compose_phantom_stencils(&s->cn, &s->ph, err))) goto fail;
     double t5 = now_s();
     osdm_patch_options po = {o.chart_faces, o.threads};
-    if ((st = osdm_patch_table_create(mesh, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
+    if ((st = osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
     double t6 = now_s();
 
     if ((st = finish_figures(s, err))) goto fail;
@@ -344,7 +484,7 @@ void osdm_spline_release_ws(const osdm_spline *cs, int slot, osdm_patch_ws *ws)
 }
 
 /* internal view (patch.h) */
-const osdm_mesh *osdm_spline_mesh(const osdm_spline *s) { return s->m; }
+const osdm_mesh *osdm_spline_mesh(const osdm_spline *s) { return s->dm; }
 const osdm_atlas *osdm_spline_atlas(const osdm_spline *s) { return &s->at; }
 const osdm_knots *osdm_spline_knots(const osdm_spline *s) { return &s->kn; }
 const osdm_holomorphic *osdm_spline_holomorphic(const osdm_spline *s) { return &s->h; }
@@ -367,7 +507,7 @@ osdm_status osdm_spline_assemble(osdm_spline_parts *p, int threads, osdm_spline 
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     }
     for (int i = 0; i < SPLINE_POOL; ++i) atomic_flag_clear(&s->busy[i]);
-    s->m = p->mesh;
+    s->m = s->dm = p->mesh;
     s->owned_mesh = p->owns_mesh ? p->mesh : NULL;
     s->degree = p->degree;
     s->knot_fraction = p->knot_fraction;
@@ -392,6 +532,8 @@ fail:
     osdm_spline_destroy(s);
     return st;
 }
+
+int osdm_spline_has_cone_parts(const osdm_spline *s) { return s->ph.dm != NULL || !s->at.translation_only; }
 
 osdm_spline_options osdm_spline_used_options(const osdm_spline *s)
 {

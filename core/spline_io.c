@@ -106,6 +106,10 @@ osdm_status osdm_spline_save(const osdm_spline *s, void **buf, size_t *size, osd
     if (!s || !buf || !size) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "save spline: NULL argument");
     *buf = NULL;
     *size = 0;
+    if (osdm_spline_has_cone_parts(s))
+        return osdm_fail(err, OSDM_ERR_UNSUPPORTED,
+                         "save spline: splines on the cone-metric atlas (genus >= 2 with --atlas cone, boundaries) "
+                         "cannot be saved yet");
     const osdm_mesh *m = osdm_spline_mesh(s);
     const osdm_holomorphic *h = osdm_spline_holomorphic(s);
     const osdm_atlas *a = osdm_spline_atlas(s);

@@ -44,6 +44,10 @@ osdm_status osdm_spline_parse_file(const char *path, const osdm_read_limits *lim
  * (0 = all); the result does not depend on it. */
 osdm_status osdm_spline_assemble(osdm_spline_parts *parts, int threads, osdm_spline **out, osdm_error *err);
 
+/* 1 if the spline has parts a saved spline cannot hold yet (a cone-metric atlas,
+ * a phantom strip): osdm_spline_save refuses it. */
+int osdm_spline_has_cone_parts(const osdm_spline *s);
+
 /* The options the spline was built with: degree, atlas, knot_fraction and the effective
  * chart_faces (threads 0, no coefficients: the chosen ones are in the holomorphic form). */
 osdm_spline_options osdm_spline_used_options(const osdm_spline *s);

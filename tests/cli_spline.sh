@@ -96,7 +96,7 @@ expect 1 "$OSDM" eval "$T/torus.obj" --coords "$T/coords" --frobnicate
 # genus 0: no atlas yet -> invalid input (topology)
 printf '0 0.2 0.3\n' >"$T/one"
 expect 2 "$OSDM" eval "$SRC/tests/data/cube_quads.obj" --coords "$T/one"
-grep -q 'genus >= 1' "$T/err" || fail "eval on genus 0: message"
+grep -q 'genus-0 surfaces are not supported yet' "$T/err" || fail "eval on genus 0: message"
 
 # --- tessellate: watertight OBJ and PLY of closed genus-1 inputs
 expect 0 "$OSDM" tessellate "$T/torus.obj" --rate 3 -o "$T/t.obj"

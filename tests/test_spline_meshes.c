@@ -323,12 +323,17 @@ static void test_refusals(void **state)
     test_mesh t = tm_octahedron(), d = tm_disk(3, 8);
     osdm_error err;
     for (int i = 0; i < 2; ++i) {
+        /* closed genus 0: no atlas yet, with either choice; the disk has no holomorphic atlas */
         osdm_mesh *m = tm_build(i ? &d : &t, &err);
         assert_non_null(m);
+        osdm_spline_options o;
+        osdm_spline_options_default(&o);
+        o.atlas = i ? OSDM_ATLAS_HOLOMORPHIC : OSDM_ATLAS_AUTO;
         osdm_spline *s = (osdm_spline *)&err; /* must be reset */
-        assert_int_equal(osdm_spline_create(m, NULL, &s, &err), OSDM_ERR_TOPOLOGY);
+        assert_int_equal(osdm_spline_create(m, &o, &s, &err), OSDM_ERR_TOPOLOGY);
         assert_null(s);
-        assert_non_null(strstr(err.message, "holomorphic atlas needs a closed surface of genus >= 1"));
+        assert_non_null(strstr(err.message, i ? "holomorphic atlas needs a closed surface of genus >= 1"
+                                               : "closed genus-0 surfaces are not supported yet"));
         osdm_mesh_destroy(m);
     }
     tm_free(&t);
@@ -344,8 +349,8 @@ static void test_refusals(void **state)
     o.knot_fraction = 0.7;
     assert_int_equal(osdm_spline_create(m, &o, &s, &err), OSDM_ERR_INVALID_ARGUMENT);
     osdm_spline_options_default(&o);
-    o.atlas = OSDM_ATLAS_CONE;
-    assert_int_equal(osdm_spline_create(m, &o, &s, &err), OSDM_ERR_UNSUPPORTED);
+    o.atlas = (osdm_atlas_kind)7;
+    assert_int_equal(osdm_spline_create(m, &o, &s, &err), OSDM_ERR_INVALID_ARGUMENT);
     assert_int_equal(osdm_spline_create(m, NULL, &s, &err), OSDM_OK);
     assert_int_equal(osdm_spline_degree(s), 3);
     double w[64], uv[2] = {0.1, 0.1}, ctrl[3] = {0, 0, 0}, P[3];

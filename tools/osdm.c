@@ -35,7 +35,9 @@ static const char usage_text[] =
     "\n"
     "spline options (info, eval, tessellate, bench):\n"
     "  --degree 2|3              spline degree (default 3)\n"
-    "  --atlas auto|holomorphic  affine atlas (default auto; the cone metric comes later)\n"
+    "  --atlas auto|holomorphic|cone\n"
+    "                            affine atlas: holomorphic 1-form (closed genus >= 1), flat cone metric\n"
+    "                            (any genus, boundaries), or auto: holomorphic where it exists (default)\n"
     "  --threads N               threads for construction and evaluation (default: all)\n"
     "  --knot-fraction F         knot cloud radius / distance to the nearest opposite edge (default 0.2)\n"
     "  --form-coefficients C,... the holomorphic form sum_i c_i (h_i + i *h_i) instead of the most\n"
@@ -50,7 +52,7 @@ static const char usage_text[] =
     "spline does not cover yet, next to a singular point).\n";
 
 const char cli_common_help[] =
-    "  --degree 2|3  --atlas auto|holomorphic  --threads N  --knot-fraction F\n"
+    "  --degree 2|3  --atlas auto|holomorphic|cone  --threads N  --knot-fraction F\n"
     "  --form-coefficients C,...  --max-faces N  --max-vertices N   (see 'osdm help')\n";
 
 /* The read limits of --max-faces / --max-vertices: one command runs per process, and

@@ -18,19 +18,21 @@ static const char info_help[] =
     "  --no-timings  leave out the JSON's \"timings\" object (stage seconds, the only part that\n"
     "                changes from run to run): the rest is the same for every run and --threads\n";
 
-static void add_conformal(cJSON *o, const osdm_mesh *m, const osdm_holomorphic *h)
+static void add_conformal(cJSON *o, const osdm_mesh *m, const osdm_spline *spl, const osdm_holomorphic *h)
 {
     cJSON *sp = cJSON_AddArrayToObject(o, "singular_points");
     int sum = 0, flipped = 0;
-    for (int i = 0; i < h->nsing; ++i) {
+    for (int i = 0; i < osdm_spline_num_singular_points(spl); ++i) {
+        const osdm_spline_singular_point z = osdm_spline_singular_point_at(spl, i);
         cJSON *p = cJSON_CreateObject();
-        const double *x = osdm_mesh_positions(m) + 3 * h->sing[i].vertex;
-        cJSON_AddNumberToObject(p, "vertex", h->sing[i].vertex);
-        cJSON_AddNumberToObject(p, "order", h->sing[i].order);
-        cJSON_AddNumberToObject(p, "component", h->sing[i].component);
-        cJSON_AddItemToObject(p, "position", cJSON_CreateDoubleArray(x, 3));
+        cJSON_AddNumberToObject(p, "vertex", z.vertex);
+        cJSON_AddNumberToObject(p, "order", z.order);
+        cJSON_AddNumberToObject(p, "cone_angle", z.cone_angle);
+        cJSON_AddNumberToObject(p, "component", z.component);
+        if (osdm_mesh_positions(m))
+            cJSON_AddItemToObject(p, "position", cJSON_CreateDoubleArray(osdm_mesh_positions(m) + 3 * z.vertex, 3));
         cJSON_AddItemToArray(sp, p);
-        sum += h->sing[i].order;
+        sum += z.order;
     }
     cJSON_AddNumberToObject(o, "singular_order_sum", sum);
     cJSON *conf = cJSON_AddArrayToObject(o, "conformal");
@@ -139,8 +141,20 @@ int cmd_info(int argc, char **argv)
         cJSON_AddItemToArray(comps, co);
     }
     cJSON_AddNumberToObject(o, "homology_generators", hb.nloops);
-    cJSON_AddStringToObject(o, "atlas", have_forms ? "holomorphic" : "none");
-    if (have_forms) add_conformal(o, m, hp);
+    const char *kind = !have_forms ? "none"
+                       : si.holomorphic_components && si.cone_components ? "holomorphic+cone"
+                       : si.cone_components ? "cone" : "holomorphic";
+    cJSON_AddStringToObject(o, "atlas", kind);
+    if (have_forms) {
+        add_conformal(o, m, sp, hp);
+        cJSON *cm = cJSON_AddObjectToObject(o, "cone_metric");
+        cJSON_AddNumberToObject(cm, "components", si.cone_components);
+        cJSON_AddNumberToObject(cm, "angle_residual", si.cone_metric_residual);
+        cJSON_AddNumberToObject(cm, "newton_steps", si.cone_metric_iterations);
+        cJSON_AddNumberToObject(o, "uncovered_components", si.uncovered_components);
+        cJSON_AddNumberToObject(o, "phantom_faces", si.phantom_faces);
+        cJSON_AddNumberToObject(o, "boundary_weak_vertices", si.boundary_weak_vertices);
+    }
     cJSON_AddNumberToObject(o, "degree", si.degree);
     cJSON_AddNumberToObject(o, "control_points", si.control_points);
     cJSON_AddNumberToObject(o, "patches", si.patches);
@@ -185,9 +199,21 @@ int cmd_info(int argc, char **argv)
             printf("re-oriented faces: %d\n", osdm_mesh_num_reoriented_faces(m));
         if (have_forms) {
             cJSON *sp = cJSON_GetObjectItem(o, "singular_points");
-            printf("atlas: holomorphic  singular points: %d (order sum %d)  flipped faces: %d\n",
+            printf("atlas: %s  singular points: %d (order sum %d)  flipped faces: %d\n", kind,
                    cJSON_GetArraySize(sp), cJSON_GetObjectItem(o, "singular_order_sum")->valueint,
                    cJSON_GetObjectItem(o, "flipped_faces")->valueint);
+            for (int i = 0; i < cJSON_GetArraySize(sp); ++i) {
+                const cJSON *z = cJSON_GetArrayItem(sp, i);
+                printf("  singular point at vertex %d: order %d, cone angle %.10g pi\n",
+                       cJSON_GetObjectItem(z, "vertex")->valueint, cJSON_GetObjectItem(z, "order")->valueint,
+                       cJSON_GetObjectItem(z, "cone_angle")->valuedouble / 3.14159265358979323846);
+            }
+            if (si.cone_components)
+                printf("flat cone metric: %d component(s), angle residual %.3g after %d Newton steps\n",
+                       si.cone_components, si.cone_metric_residual, si.cone_metric_iterations);
+            if (si.phantom_faces || si.boundary_weak_vertices)
+                printf("boundary: phantom strip of %d faces, %d boundary vertices not extended\n",
+                       si.phantom_faces, si.boundary_weak_vertices);
             printf("spline: degree %d  control points %d  patches %d of %d faces  fill patches %d "
                    "(singular area %.3f %%)\n"
                    "knots: min margin %.3g  violations %d  fraction %g;  core (fast path) %.1f %% of the area, "
@@ -197,7 +223,7 @@ int cmd_info(int argc, char **argv)
                    si.knot_violations, si.knot_fraction, 100 * si.core_area_fraction,
                    si.patches ? si.memory_bytes / 1e3 / si.patches : 0.0);
         } else {
-            printf("atlas: none (holomorphic atlas needs a closed surface of genus >= 1)\n");
+            printf("atlas: none (%s)\n", err.message);
         }
     }
     cJSON_Delete(o);

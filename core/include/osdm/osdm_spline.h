@@ -11,8 +11,8 @@
  * may not be, until singular regions are filled). Evaluating a point of a
  * non-evaluable face gives NaN outputs for that point and the call returns
  * OSDM_ERR_NOT_EVALUABLE naming the first such face, after all other points are done.
- * Faces of components the atlas does not cover (genus 0, open surfaces: the
- * cone-metric atlas comes later) are not evaluable either.
+ * Faces of components the atlas does not cover (closed genus 0 for now) are
+ * not evaluable either.
  *
  * (u, v) outside the triangle (a few ulps, or a little more) are evaluated in
  * the same face's development of its neighbourhood: meaningful near the face,
@@ -55,11 +55,18 @@ typedef struct osdm_spline_options {
 
 void osdm_spline_options_default(osdm_spline_options *opt);
 
-/* Builds the spline: homology, holomorphic 1-form (explicit coefficients or the
- * uniformity criterion, see core/forms.h), affine atlas, knot clouds, control net,
- * patch table. The mesh must outlive the spline. A mesh without a closed component
- * of genus >= 1 fails with OSDM_ERR_TOPOLOGY ("holomorphic atlas needs a closed
- * surface of genus >= 1"); OSDM_ATLAS_CONE fails with OSDM_ERR_UNSUPPORTED for now. */
+/* Builds the spline: homology, affine atlas, knot clouds, control net, patch
+ * table. The atlas: OSDM_ATLAS_HOLOMORPHIC integrates a holomorphic 1-form
+ * (explicit coefficients or the uniformity criterion, see core/forms.h) on the
+ * closed components of genus >= 1 (a mesh without one fails with
+ * OSDM_ERR_TOPOLOGY); OSDM_ATLAS_CONE solves for a flat metric conformal to the
+ * mesh's (core/conemetric.h) on every component: none of genus 1, one cone of
+ * angle 2 pi (2g - 1) on genus g >= 2, the boundary's own curvature on a
+ * component with boundary; OSDM_ATLAS_AUTO takes the holomorphic atlas where it
+ * exists and the cone metric on the other components. Components with boundary
+ * get a phantom strip beyond it (core/phantom.h) so that the spline reaches the
+ * boundary. Closed genus-0 components are not covered yet (OSDM_ERR_TOPOLOGY
+ * when nothing else is). The mesh must outlive the spline. */
 osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options *opt, osdm_spline **out,
                                osdm_error *err);
 void osdm_spline_destroy(osdm_spline *s);
@@ -146,6 +153,13 @@ typedef struct osdm_spline_info {
     double memory_bytes;          /* everything evaluation needs (control net, patches, DMS graphs) */
     double memory_bytes_graph;    /* of which the compiled DMS graphs */
     double workspace_bytes;       /* evaluation scratch of one thread that has touched every face */
+    int holomorphic_components;   /* components covered by the holomorphic atlas */
+    int cone_components;          /* components covered by the flat cone-metric atlas */
+    int uncovered_components;     /* components neither covers (closed genus 0 for now) */
+    int phantom_faces;            /* faces of the phantom strip beyond the boundary (core/phantom.h) */
+    int boundary_weak_vertices;   /* boundary vertices the strip could not extend (their faces not evaluable) */
+    double cone_metric_residual;  /* max |angle sum - target| of the flat metric (0 without one) */
+    int cone_metric_iterations;   /* its Newton steps */
     double seconds_homology, seconds_conformal, seconds_atlas, seconds_knots, seconds_control_net,
         seconds_patches;
 } osdm_spline_info;
