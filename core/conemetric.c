@@ -837,6 +837,52 @@ void osdm_cone_report_free(osdm_cone_report *r)
     memset(r, 0, sizeof *r);
 }
 
+/* Targets of the free cut boundary (osdm_conemetric_options.free_cut_boundary): on each
+ * closed component, the vertices on the boundary of its domain part. */
+static osdm_status free_cut_targets(const osdm_mesh *m, const unsigned char *dom, double *target, osdm_error *err)
+{
+    const int nc = m->ncomp;
+    double *half = calloc((size_t)m->nv + 1, sizeof *half), *total = calloc((size_t)nc + 1, sizeof *total);
+    int *chi = calloc((size_t)nc + 1, sizeof *chi);
+    unsigned char *vin = calloc((size_t)m->nv + 1, 1), *ein = calloc((size_t)m->ne + 1, 1);
+    if (!half || !total || !chi || !vin || !ein) {
+        free(half);
+        free(total);
+        free(chi);
+        free(vin);
+        free(ein);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    for (int t = 0; t < m->nf; ++t) {
+        if (!dom[t]) continue;
+        const int c = m->tri_comp[t];
+        chi[c] += 1;
+        for (int k = 0; k < 3; ++k) {
+            const int h = 3 * t + k, g = m->twin[h], v = m->tri[h];
+            if (!vin[v]) chi[c] += 1;
+            vin[v] = 1;
+            if (!ein[m->he_edge[h]]) chi[c] -= 1;
+            ein[m->he_edge[h]] = 1;
+            if (g >= 0 && !dom[g / 3] && m->comp[c].boundary_loops == 0) { /* a cut edge */
+                const double l = osdm_mesh_he_length(m, h);
+                half[v] += 0.5 * l;
+                half[m->tri[osdm_he_next(h)]] += 0.5 * l;
+                total[c] += l;
+            }
+        }
+    }
+    for (int v = 0; v < m->nv; ++v) {
+        const int c = m->vert_comp[v];
+        if (c >= 0 && half[v] > 0 && total[c] > 0) target[v] = CM_PI - 2 * CM_PI * chi[c] * half[v] / total[c];
+    }
+    free(half);
+    free(total);
+    free(chi);
+    free(vin);
+    free(ein);
+    return OSDM_OK;
+}
+
 osdm_status osdm_atlas_from_cone_metric(const osdm_mesh *m, const unsigned char *in_domain,
                                         const osdm_conemetric_options *opt, osdm_atlas *out,
                                         osdm_cone_report *report, osdm_error *err)
@@ -910,6 +956,7 @@ osdm_status osdm_atlas_from_cone_metric(const osdm_mesh *m, const unsigned char 
         }
     }
     for (int i = 0; i < rep->ncones; ++i) target[rep->cone_vertex[i]] = rep->cone_angle[i];
+    if (opt && opt->free_cut_boundary && (st = free_cut_targets(m, dom, target, err))) goto done;
     osdm_conemetric_options so;
     osdm_conemetric_options_default(&so);
     if (opt) {

@@ -75,6 +75,14 @@ typedef struct osdm_conemetric_options {
      * the atlas comes back with them flipped (report->solve.degenerate_faces says how many),
      * for a caller that re-lays their neighbourhood out. Default 0. */
     int allow_degenerate;
+    /* osdm_atlas_from_cone_metric only: 1 = the domain boundary of a closed component (faces
+     * removed by in_domain, e.g. a genus-0 pole's star) is free instead of u = 0: its vertices
+     * get the targets pi - kappa_i, kappa_i = 2 pi chi (l_prev + l_next) / (2 L) (chi the
+     * domain component's Euler characteristic, l the 3-D lengths of the cut edges at i, L their
+     * total): the rim turns uniformly per length and the scale factors find their own level
+     * there (u = 0 on a small rim forces steep factors next to it: degenerate triangles on
+     * bunny.off and decimated-knight.off). Mesh boundaries keep u = 0. Default 0. */
+    int free_cut_boundary;
 } osdm_conemetric_options;
 
 void osdm_conemetric_options_default(osdm_conemetric_options *opt);

@@ -14,6 +14,7 @@
 
 #include "error.h"
 #include "patch.h"
+#include "pole.h"
 
 osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *faces, const double *uv,
                                  const double *control, int ncomp, const osdm_eval_output *out, int threads,
@@ -22,7 +23,8 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
     if (!s || !out || npoints < 0 || ncomp < 1 || !control || (npoints > 0 && (!faces || !uv)))
         return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "evaluate: NULL argument, npoints < 0 or ncomp < 1");
     const osdm_patch_table *t = osdm_spline_patch_table(s);
-    const int nf = t->nf, nc = t->ncoef;
+    const osdm_poles *poles = osdm_spline_poles(s);
+    const int nf = osdm_spline_num_faces(s), nc = t->ncoef;
     for (int i = 0; i < npoints; ++i) {
         if (faces[i] < 0 || faces[i] >= nf)
             return osdm_fail(err, OSDM_ERR_INDEX_RANGE, "evaluate: point %d: face %d outside [0, %d)", i, faces[i], nf);
@@ -75,8 +77,9 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
         osdm_error e = {OSDM_OK, ""};
         int slot = -1;
         double *tmp = malloc(sizeof(double) * 6 * (size_t)ncomp);
-        osdm_patch_ws *ws = tmp ? osdm_spline_acquire_ws(s, &slot, &e) : NULL;
-        osdm_status st = !tmp ? osdm_fail(&e, OSDM_ERR_OUT_OF_MEMORY, "out of memory") : (ws ? OSDM_OK : e.status);
+        double *pw = malloc(sizeof(double) * 6 * (size_t)(poles->max_cv + 1)); /* a pole face's weights */
+        osdm_patch_ws *ws = tmp && pw ? osdm_spline_acquire_ws(s, &slot, &e) : NULL;
+        osdm_status st = !tmp || !pw ? osdm_fail(&e, OSDM_ERR_OUT_OF_MEMORY, "out of memory") : (ws ? OSDM_OK : e.status);
         int my_bad = npoints;
 #ifdef _OPENMP
 #pragma omp for schedule(static)
@@ -84,6 +87,18 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
         for (int i = 0; i < npoints; ++i) {
             if (st) continue;
             const int p = t->patch_of_face[faces[i]];
+            if (osdm_poles_has(poles, faces[i])) { /* a pole's fill: through its basis weights */
+                const int f = faces[i], ncv = poles->ncv[f], *cv = poles->cv + poles->cv_off[f];
+                st = osdm_poles_eval_basis(poles, t, f, uv[2 * i], uv[2 * i + 1], nderiv, pw, ws, &e);
+                for (int d = 0; d < 6 && !st; ++d)
+                    if (dst[d])
+                        for (int c = 0; c < ncomp; ++c) {
+                            double acc = 0;
+                            for (int k = 0; k < ncv; ++k) acc += pw[d * ncv + k] * control[(size_t)cv[k] * ncomp + c];
+                            dst[d][(size_t)i * ncomp + c] = acc;
+                        }
+                continue;
+            }
             if (p < 0) {
                 if (i < my_bad) my_bad = i;
                 for (int d = 0; d < 6; ++d)
@@ -109,6 +124,7 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
         }
         if (ws) osdm_spline_release_ws(s, slot, ws);
         free(tmp);
+        free(pw);
     }
     free(bezoff);
     free(bez);

@@ -210,8 +210,7 @@ void osdm_jet_mul(const double a[6], const double b[6], int nderiv, double out[6
     memcpy(out, o, sizeof o);
 }
 
-/* C^2 step 0 -> 1 on [0, 1] and its first two derivatives. */
-static void smoothstep(double t, double s[3])
+void osdm_fill_smoothstep(double t, double s[3])
 {
     if (t <= 0) {
         s[0] = s[1] = s[2] = 0;
@@ -291,7 +290,7 @@ static void psi_jet(const osdm_fill_geom *g, const double x[2], const double e[4
     double cx[6], cy[6], s[3], cj[6];
     conformal_jet(g, d, r, e, nderiv, cx, cy);
     const double w = g->rb - g->ra;
-    smoothstep((r - g->ra) / w, s);
+    osdm_fill_smoothstep((r - g->ra) / w, s);
     double f[3] = {s[0], s[1] / w, s[2] / (w * w)};
     radial_jet(f, d, r, e, nderiv, cj);
     for (int i = 0; i < 6; ++i) {
@@ -335,26 +334,8 @@ void osdm_fill_monomials_at(const osdm_fill_geom *g, const double x[2], double *
     }
 }
 
-void osdm_fill_jets(const osdm_fill_geom *g, const double x[2], const double e[4], int nderiv, double b[6],
-                    double *mono)
+void osdm_fill_monomial_jets(const double px[6], const double py[6], int nderiv, double *mono)
 {
-    const double d[2] = {x[0] - g->z[0], x[1] - g->z[1]};
-    const double r = hypot(d[0], d[1]);
-    memset(b, 0, 6 * sizeof(double));
-    if (r <= g->r1) {
-        b[0] = 1;
-    } else if (r < g->r2) {
-        double s[3], w = g->r2 - g->r1;
-        smoothstep((r - g->r1) / w, s);
-        double f[3] = {1 - s[0], -s[1] / w, -s[2] / (w * w)};
-        radial_jet(f, d, r, e, nderiv, b);
-    }
-    double px[6], py[6];
-    psi_jet(g, x, e, nderiv, px, py);
-    for (int i = 0; i < 6; ++i) {
-        px[i] /= g->scale;
-        py[i] /= g->scale;
-    }
     const double a = px[0], c = py[0];
     for (int m = 0; m < OSDM_FILL_NMONO; ++m) {
         int i, j;
@@ -376,5 +357,105 @@ void osdm_fill_jets(const osdm_fill_geom *g, const double x[2], const double e[4
         o[4] = fxx * px[1] * px[2] + fxy * (px[1] * py[2] + px[2] * py[1]) + fyy * py[1] * py[2] + fx * px[4] +
                fy * py[4];
         o[5] = fxx * px[2] * px[2] + 2 * fxy * px[2] * py[2] + fyy * py[2] * py[2] + fx * px[5] + fy * py[5];
+    }
+}
+
+void osdm_fill_radial_step(const double d[2], double lo, double hi, const double e[4], int nderiv, double b[6])
+{
+    const double r = hypot(d[0], d[1]);
+    memset(b, 0, 6 * sizeof(double));
+    if (r >= hi) {
+        b[0] = 1;
+    } else if (r > lo) {
+        double s[3], w = hi - lo;
+        osdm_fill_smoothstep((r - lo) / w, s);
+        double f[3] = {s[0], s[1] / w, s[2] / (w * w)};
+        radial_jet(f, d, r, e, nderiv, b);
+    }
+}
+
+void osdm_fill_jets(const osdm_fill_geom *g, const double x[2], const double e[4], int nderiv, double b[6],
+                    double *mono)
+{
+    const double d[2] = {x[0] - g->z[0], x[1] - g->z[1]};
+    double up[6];
+    osdm_fill_radial_step(d, g->r1, g->r2, e, nderiv, up);
+    for (int i = 0; i < 6; ++i) b[i] = (i == 0) - up[i];
+    double px[6], py[6];
+    psi_jet(g, x, e, nderiv, px, py);
+    for (int i = 0; i < 6; ++i) {
+        px[i] /= g->scale;
+        py[i] /= g->scale;
+    }
+    osdm_fill_monomial_jets(px, py, nderiv, mono);
+}
+
+/* Solves the SPD system N X = R (N nm x nm, R nm x ncol, both overwritten; X in R) by Cholesky; -1 if not SPD. */
+int osdm_fill_spd_solve(double *N, int nm, double *R, int ncol)
+{
+    for (int j = 0; j < nm; ++j) {
+        double d = N[j * nm + j];
+        for (int q = 0; q < j; ++q) d -= N[j * nm + q] * N[j * nm + q];
+        if (!(d > 1e-14 * fabs(N[0]))) return -1;
+        d = sqrt(d);
+        N[j * nm + j] = d;
+        for (int i = j + 1; i < nm; ++i) {
+            double x = N[i * nm + j];
+            for (int q = 0; q < j; ++q) x -= N[i * nm + q] * N[j * nm + q];
+            N[i * nm + j] = x / d;
+        }
+    }
+    for (int c = 0; c < ncol; ++c) {
+        for (int i = 0; i < nm; ++i) {
+            double x = R[i * ncol + c];
+            for (int q = 0; q < i; ++q) x -= N[i * nm + q] * R[q * ncol + c];
+            R[i * ncol + c] = x / N[i * nm + i];
+        }
+        for (int i = nm - 1; i >= 0; --i) {
+            double x = R[i * ncol + c];
+            for (int q = i + 1; q < nm; ++q) x -= N[q * nm + i] * R[q * ncol + c];
+            R[i * ncol + c] = x / N[i * nm + i];
+        }
+    }
+    return 0;
+}
+
+void osdm_fill_regularize(double *N, int nm)
+{
+    const double mu = OSDM_FILL_SMOOTHING;
+    double *T = calloc((size_t)nm * nm, sizeof *T);
+    if (!T) return;
+    const int NR = 24, NA = 48;
+    for (int ir = 0; ir < NR; ++ir)
+        for (int ia = 0; ia < NA; ++ia) {
+            double r = (ir + 0.5) / NR, ph = 2 * 3.14159265358979323846 * (ia + 0.5) / NA, x = r * cos(ph), y = r * sin(ph);
+            double wgt = r / NR * (2 * 3.14159265358979323846 / NA), h[OSDM_FILL_NMONO][3];
+            for (int m = 0; m < nm; ++m) {
+                int i, j;
+                monomial_exponents(m, &i, &j);
+                h[m][0] = i > 1 ? i * (i - 1) * pow(x, i - 2) * pow(y, j) : 0;
+                h[m][1] = i && j ? i * j * pow(x, i - 1) * pow(y, j - 1) : 0;
+                h[m][2] = j > 1 ? j * (j - 1) * pow(x, i) * pow(y, j - 2) : 0;
+            }
+            for (int a = 0; a < nm; ++a)
+                for (int b = 0; b < nm; ++b)
+                    T[a * nm + b] += wgt * (h[a][0] * h[b][0] + 2 * h[a][1] * h[b][1] + h[a][2] * h[b][2]);
+        }
+    double tn = 0, tt = 0;
+    for (int a = 0; a < nm; ++a) {
+        tn += N[a * nm + a];
+        tt += T[a * nm + a];
+    }
+    for (int i = 0; i < nm * nm; ++i) N[i] += mu * tn / tt * T[i];
+    free(T);
+}
+
+void osdm_fill_fix_constants(double *R, int nm, int ncl)
+{
+    for (int a = 0; a < nm; ++a) {
+        double sum = 0;
+        for (int l = 0; l < ncl; ++l) sum += R[a * ncl + l];
+        const double corr = (sum - (a == 0)) / ncl;
+        for (int l = 0; l < ncl; ++l) R[a * ncl + l] -= corr;
     }
 }

@@ -129,6 +129,28 @@ void osdm_fill_jets(const osdm_fill_geom *g, const double x[2], const double e[4
 /* Monomial values of xi at a point of the ring (psi conformal there): mono[m]. */
 void osdm_fill_monomials_at(const osdm_fill_geom *g, const double x[2], double *mono);
 
+/* Jets of the monomials of xi (mono[m * 6 + row]) from the jets px, py of xi's real and
+ * imaginary parts (rows up to nderiv). */
+void osdm_fill_monomial_jets(const double px[6], const double py[6], int nderiv, double *mono);
+
+/* The C^2 step 0 -> 1 on [0, 1]: s = {value, first, second derivative} at t (clamped outside). */
+void osdm_fill_smoothstep(double t, double s[3]);
+
+/* Jet of the C^2 radial step of r = |d|: 0 for r <= lo, 1 for r >= hi (d = x - centre,
+ * e the edge vectors of x(u, v) as in osdm_fill_jets). */
+void osdm_fill_radial_step(const double d[2], double lo, double hi, const double e[4], int nderiv, double b[6]);
+
+/* The fit of a fill (nm = OSDM_FILL_NMONO monomials against ncl control points):
+ * osdm_fill_regularize adds OSDM_FILL_SMOOTHING trace(N) / trace(T) T to the normal
+ * matrix, T the thin-plate energy int_{|xi| < 1} |D^2 P|^2 of the monomials (the fill stays
+ * smooth inside the disk where no data constrains it); osdm_fill_spd_solve solves
+ * N X = R by Cholesky (both overwritten, X in R; -1 if N is not positive definite);
+ * osdm_fill_fix_constants removes the normal equations' rounding from sum_l R[m][l] = (m == 0)
+ * (the data has partition of unity, so the exact fit reproduces constants). */
+void osdm_fill_regularize(double *N, int nm);
+int osdm_fill_spd_solve(double *N, int nm, double *R, int ncol);
+void osdm_fill_fix_constants(double *R, int nm, int ncl);
+
 /* The 6-row product jet a * b (rows up to nderiv). */
 void osdm_jet_mul(const double a[6], const double b[6], int nderiv, double out[6]);
 

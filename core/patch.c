@@ -559,70 +559,6 @@ static int core_stencil(const osdm_patch_table *t, const osdm_dms_domain *dom, i
 
 /* ------------------------------------------------------------------ fills */
 
-/* Solves the SPD system N X = R (N nm x nm, R nm x ncol, both overwritten; X in R) by Cholesky; -1 if not SPD. */
-static int spd_solve(double *N, int nm, double *R, int ncol)
-{
-    for (int j = 0; j < nm; ++j) {
-        double d = N[j * nm + j];
-        for (int q = 0; q < j; ++q) d -= N[j * nm + q] * N[j * nm + q];
-        if (!(d > 1e-14 * fabs(N[0]))) return -1;
-        d = sqrt(d);
-        N[j * nm + j] = d;
-        for (int i = j + 1; i < nm; ++i) {
-            double x = N[i * nm + j];
-            for (int q = 0; q < j; ++q) x -= N[i * nm + q] * N[j * nm + q];
-            N[i * nm + j] = x / d;
-        }
-    }
-    for (int c = 0; c < ncol; ++c) {
-        for (int i = 0; i < nm; ++i) {
-            double x = R[i * ncol + c];
-            for (int q = 0; q < i; ++q) x -= N[i * nm + q] * R[q * ncol + c];
-            R[i * ncol + c] = x / N[i * nm + i];
-        }
-        for (int i = nm - 1; i >= 0; --i) {
-            double x = R[i * ncol + c];
-            for (int q = i + 1; q < nm; ++q) x -= N[q * nm + i] * R[q * ncol + c];
-            R[i * ncol + c] = x / N[i * nm + i];
-        }
-    }
-    return 0;
-}
-
-/* Adds mu trace(N) / trace(T) T to the normal matrix N: T the thin-plate energy
- * int_{|xi| < 1} |D^2 P|^2 of the monomials (P = sum_m c_m xi-monomial m), so that the
- * fill stays smooth inside the disk where no data constrains it. */
-static void fill_regularize(double *N, int nm)
-{
-    const double mu = OSDM_FILL_SMOOTHING;
-    double *T = calloc((size_t)nm * nm, sizeof *T);
-    if (!T) return;
-    const int NR = 24, NA = 48;
-    for (int ir = 0; ir < NR; ++ir)
-        for (int ia = 0; ia < NA; ++ia) {
-            double r = (ir + 0.5) / NR, ph = 2 * 3.14159265358979323846 * (ia + 0.5) / NA, x = r * cos(ph), y = r * sin(ph);
-            double wgt = r / NR * (2 * 3.14159265358979323846 / NA), h[OSDM_FILL_NMONO][3];
-            for (int m = 0; m < nm; ++m) {
-                int d = 0;
-                while ((d + 1) * (d + 2) / 2 <= m) ++d;
-                int j = m - d * (d + 1) / 2, i = d - j;
-                h[m][0] = i > 1 ? i * (i - 1) * pow(x, i - 2) * pow(y, j) : 0;
-                h[m][1] = i && j ? i * j * pow(x, i - 1) * pow(y, j - 1) : 0;
-                h[m][2] = j > 1 ? j * (j - 1) * pow(x, i) * pow(y, j - 2) : 0;
-            }
-            for (int a = 0; a < nm; ++a)
-                for (int b = 0; b < nm; ++b)
-                    T[a * nm + b] += wgt * (h[a][0] * h[b][0] + 2 * h[a][1] * h[b][1] + h[a][2] * h[b][2]);
-        }
-    double tn = 0, tt = 0;
-    for (int a = 0; a < nm; ++a) {
-        tn += N[a * nm + a];
-        tt += T[a * nm + a];
-    }
-    for (int i = 0; i < nm * nm; ++i) N[i] += mu * tn / tt * T[i];
-    free(T);
-}
-
 static int index_of(const int *list, int n, int x)
 {
     for (int i = 0; i < n; ++i)
@@ -892,20 +828,15 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
                 }
         }
         if (st) break;
-        fill_regularize(N, nm);
-        if (spd_solve(N, nm, R, ncl)) {
+        osdm_fill_regularize(N, nm);
+        if (osdm_fill_spd_solve(N, nm, R, ncl)) {
             st = osdm_fail(err, OSDM_ERR_NUMERICAL, "fill of the cone at vertex %d: singular fitting system",
                            cz->vertex);
             break;
         }
         /* The spline has partition of unity on the ring, so the exact fit reproduces constants:
          * sum_l C[m][l] = (m == 0). Remove the rounding of the normal equations from those sums. */
-        for (int a = 0; a < nm; ++a) {
-            double sum = 0;
-            for (int l = 0; l < ncl; ++l) sum += R[a * ncl + l];
-            const double corr = (sum - (a == 0)) / ncl;
-            for (int l = 0; l < ncl; ++l) R[a * ncl + l] -= corr;
-        }
+        osdm_fill_fix_constants(R, nm, ncl);
         t->nfills++;
         /* each fill patch: its spline control points, then the fill's others */
         for (int i = fp0; i < t->nfillpatches; ++i) {

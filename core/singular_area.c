@@ -6,6 +6,7 @@
 
 #include "error.h"
 #include "patch.h"
+#include "pole.h"
 
 static double cross_norm(const double *a, const double *b)
 {
@@ -19,15 +20,19 @@ osdm_status osdm_spline_singular_area_fraction(const osdm_spline *s, double *fra
     *fraction = 0;
     const osdm_mesh *m = osdm_spline_mesh(s);
     const osdm_patch_table *t = osdm_spline_patch_table(s);
+    const osdm_poles *poles = osdm_spline_poles(s);
     const double *pos = osdm_mesh_positions(m);
-    if (!pos || t->nfillpatches == 0) return OSDM_OK;
+    const int nf = osdm_spline_num_faces(s);
+    int npf = 0; /* faces of the poles' disks */
+    for (int f = 0; f < nf; ++f) npf += osdm_poles_has(poles, f);
+    if (!pos || t->nfillpatches + npf == 0) return OSDM_OK;
     /* whole surface: the 3-point Gauss rule per evaluable face; disks: a barycentric midpoint
      * grid (G^2 subtriangles) on every fill patch, the points inside the disk r < r2 */
     enum { G = 24 };
     const int ncp = osdm_spline_num_control_points(s);
     int np = 0;
-    for (int f = 0; f < m->nf; ++f) np += 3 * (t->patch_of_face[f] >= 0);
-    const int nd = t->nfillpatches * G * G;
+    for (int f = 0; f < nf; ++f) np += 3 * osdm_spline_face_evaluable(s, f);
+    const int nd = (t->nfillpatches + npf) * G * G;
     double *ctrl = malloc(sizeof(double) * 3 * (size_t)(ncp + 1));
     int *faces = malloc(sizeof(int) * (size_t)(np + nd + 1));
     double *uv = malloc(sizeof(double) * 2 * (size_t)(np + nd + 1));
@@ -42,8 +47,8 @@ osdm_status osdm_spline_singular_area_fraction(const osdm_spline *s, double *fra
     if ((st = osdm_spline_control_values(s, pos, 3, ctrl, err))) goto done;
     static const double g[3][2] = {{1.0 / 6, 1.0 / 6}, {2.0 / 3, 1.0 / 6}, {1.0 / 6, 2.0 / 3}};
     int k = 0;
-    for (int f = 0; f < m->nf; ++f) {
-        if (t->patch_of_face[f] < 0) continue;
+    for (int f = 0; f < nf; ++f) {
+        if (!osdm_spline_face_evaluable(s, f)) continue;
         for (int i = 0; i < 3; ++i, ++k) {
             faces[k] = f;
             uv[2 * k] = g[i][0];
@@ -64,6 +69,20 @@ osdm_status osdm_spline_singular_area_fraction(const osdm_spline *s, double *fra
                     double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
                     if (hypot(x[0] - FP->g.z[0], x[1] - FP->g.z[1]) >= FP->g.r2) continue;
                     faces[k] = P->face;
+                    uv[2 * k] = u;
+                    uv[2 * k + 1] = v;
+                    wt[k] = 0.5 / (G * G);
+                    ++k;
+                }
+    }
+    for (int f = 0; f < nf; ++f) {
+        if (!osdm_poles_has(poles, f)) continue;
+        for (int a = 0; a < G; ++a)
+            for (int b = 0; a + b < G; ++b)
+                for (int up = 0; up < 2 && a + b + up < G; ++up) {
+                    const double u = (a + (up ? 2.0 : 1.0) / 3) / G, v = (b + (up ? 2.0 : 1.0) / 3) / G;
+                    if (!osdm_poles_in_disk(poles, f, u, v)) continue;
+                    faces[k] = f;
                     uv[2 * k] = u;
                     uv[2 * k + 1] = v;
                     wt[k] = 0.5 / (G * G);

@@ -12,6 +12,7 @@
 #include "error.h"
 #include "patch.h"
 #include "phantom.h"
+#include "pole.h"
 #include "spline_parts.h"
 
 #define SPLINE_PI 3.14159265358979323846
@@ -21,6 +22,11 @@ struct osdm_spline {
     const osdm_mesh *m;     /* the input mesh: faces and base vertices of the API */
     const osdm_mesh *dm;    /* the domain mesh the atlas and everything after it live on: m, or ph.dm */
     osdm_phantom ph;        /* the phantom strip beyond m's boundary (empty without one) */
+    osdm_mesh *cut;         /* m with the poles' stars cut off onto vertex copies (genus 0), or NULL */
+    int *copy_of;           /* cut->nv - m->nv: the input vertex of each copy */
+    int npoles;             /* closed genus-0 components' removed stars (pole.h) */
+    int *pole_vertex;
+    osdm_poles poles;
     int ncones;             /* singular points of the cone-metric atlas */
     osdm_spline_singular_point *cones;
     osdm_mesh *owned_mesh;  /* a loaded spline's own copy of its mesh (spline_parts.h), else NULL */
@@ -75,6 +81,10 @@ void osdm_spline_destroy(osdm_spline *s)
     osdm_holomorphic_free(&s->h);
     osdm_homology_free(&s->hb);
     osdm_phantom_free(&s->ph);
+    osdm_poles_free(&s->poles);
+    osdm_mesh_destroy(s->cut);
+    free(s->copy_of);
+    free(s->pole_vertex);
     free(s->cones);
     free(s->sing);
     osdm_mesh_destroy(s->owned_mesh);
@@ -111,13 +121,17 @@ static osdm_status finish_figures(osdm_spline *s, osdm_error *err)
     in->control_points = s->cn.ncp;
     in->patches = s->pt.npatches;
     in->fill_patches = s->pt.nfillpatches;
-    in->max_patch_size = s->pt.max_cv;
+    for (int i = 0; i < s->poles.npoles; ++i) {
+        in->patches += s->poles.pole[i].nstar;
+        in->fill_patches += s->poles.pole[i].nstar + s->poles.pole[i].nband;
+    }
+    in->max_patch_size = osdm_spline_max_patch_size(s);
     in->knot_min_margin = s->kn.min_margin;
     in->knot_violations = s->kn.violations;
     in->knot_fraction = s->knot_fraction;
     in->core_area_fraction = s->pt.area > 0 ? s->pt.core_area / s->pt.area : 0;
     in->charts = s->pt.ncharts;
-    in->memory_bytes = (double)(s->pt.bytes + osdm_controlnet_bytes(&s->cn, s->dm));
+    in->memory_bytes = (double)(s->pt.bytes + s->poles.bytes + osdm_controlnet_bytes(&s->cn, s->dm));
     in->phantom_faces = s->ph.nphantom_faces;
     in->boundary_weak_vertices = s->ph.weak_vertices;
     in->memory_bytes_graph = (double)s->pt.graph_bytes;
@@ -141,31 +155,56 @@ static osdm_status regularize(osdm_spline *s, osdm_error *err)
 }
 
 /* The flat cone-metric atlas (conemetric.h) on the components the holomorphic atlas
- * does not cover (all of them when there is none), merged into s->at. */
+ * does not cover (all of them when there is none), merged into s->at. A closed genus-0
+ * component loses the star of its pole vertex (pole.h); when the flat metric fails
+ * (degenerate triangles next to the rim), the next candidate vertex is tried, twice. */
 static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err)
 {
     const osdm_mesh *m = s->m;
-    unsigned char *dom = NULL;
-    if (have_holo) {
-        dom = malloc((size_t)m->nf + 1);
-        if (!dom) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-        for (int t = 0; t < m->nf; ++t) dom[t] = !s->at.in_domain[t];
+    unsigned char *dom = malloc((size_t)m->nf + 1), *skip = calloc((size_t)m->nv + 1, 1);
+    s->pole_vertex = malloc(sizeof(int) * (size_t)(m->ncomp + 1));
+    if (!dom || !skip || !s->pole_vertex) {
+        free(dom);
+        free(skip);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     }
     osdm_atlas ca;
     osdm_cone_report rep;
-    osdm_status st = osdm_atlas_from_cone_metric(m, dom, NULL, &ca, &rep, err);
-    free(dom);
-    if (st == OSDM_ERR_TOPOLOGY) { /* only closed genus-0 components left */
+    osdm_status st;
+    for (int attempt = 0;; ++attempt) {
+        for (int t = 0; t < m->nf; ++t) dom[t] = have_holo ? !s->at.in_domain[t] : 1;
+        s->npoles = 0;
+        for (int c = 0; c < m->ncomp; ++c) {
+            if (m->comp[c].boundary_loops != 0 || m->comp[c].genus != 0) continue;
+            const int v = osdm_pole_choose(m, c, skip);
+            if (v < 0 || !dom[m->vert_he[v] / 3]) continue;
+            s->pole_vertex[s->npoles++] = v;
+            for (int h = m->vert_he[v];;) {
+                dom[h / 3] = 0;
+                h = osdm_he_rotate_ccw(m, h);
+                if (h == m->vert_he[v]) break;
+            }
+        }
+        osdm_conemetric_options co;
+        osdm_conemetric_options_default(&co);
+        co.free_cut_boundary = 1;
+        st = osdm_atlas_from_cone_metric(m, dom, &co, &ca, &rep, err);
+        if (st != OSDM_ERR_NUMERICAL || s->npoles == 0 || attempt == 2) break;
         osdm_cone_report_free(&rep);
+        for (int i = 0; i < s->npoles; ++i) skip[s->pole_vertex[i]] = 1;
+    }
+    free(dom);
+    free(skip);
+    if (st == OSDM_ERR_TOPOLOGY) { /* nothing left to cover */
+        osdm_cone_report_free(&rep);
+        s->npoles = 0;
         if (have_holo) return OSDM_OK;
-        return osdm_fail(err, OSDM_ERR_TOPOLOGY,
-                         "spline: nothing to cover: closed genus-0 surfaces are not supported yet (their atlas "
-                         "needs a removed vertex star and its fill)");
+        return osdm_fail(err, OSDM_ERR_TOPOLOGY, "spline: no component to cover (%s)", err ? err->message : "");
     }
     if (!st) {
         s->info.cone_metric_residual = rep.solve.residual;
         s->info.cone_metric_iterations = rep.solve.iterations;
-        s->cones = calloc((size_t)rep.ncones + 1, sizeof *s->cones);
+        s->cones = calloc((size_t)(rep.ncones + s->npoles) + 1, sizeof *s->cones);
         if (!s->cones) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
         for (int i = 0; !st && i < rep.ncones; ++i) {
             osdm_spline_singular_point *c = &s->cones[s->ncones++];
@@ -173,6 +212,13 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
             c->component = rep.cone_component[i];
             c->cone_angle = rep.cone_angle[i];
             c->order = (int)lround(rep.cone_angle[i] / (2 * SPLINE_PI)) - 1;
+        }
+        for (int i = 0; !st && i < s->npoles; ++i) { /* the pole: a cone of angle -2 pi at infinity */
+            osdm_spline_singular_point *c = &s->cones[s->ncones++];
+            c->vertex = s->pole_vertex[i];
+            c->component = m->vert_comp[s->pole_vertex[i]];
+            c->order = -2;
+            c->cone_angle = -2 * SPLINE_PI;
         }
     }
     osdm_cone_report_free(&rep);
@@ -186,9 +232,77 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
     return st;
 }
 
+/* The poles' stars cut off the rest of the mesh (s->cut): each star face keeps its id but
+ * takes copies of the pole and of its rim vertices, so that the rim becomes a boundary
+ * loop of the domain (for the phantom strip); the atlas grows zero vertex data for them. */
+static osdm_status cut_stars(osdm_spline *s, osdm_error *err)
+{
+    const osdm_mesh *m = s->m;
+    int ncopy = 0;
+    for (int i = 0; i < s->npoles; ++i) {
+        const int v = s->pole_vertex[i];
+        for (int h = m->vert_he[v];;) {
+            ++ncopy;
+            h = osdm_he_rotate_ccw(m, h);
+            if (h == m->vert_he[v]) break;
+        }
+        ++ncopy;
+    }
+    const int nv = m->nv + ncopy;
+    int *tri = malloc(sizeof(int) * 3 * (size_t)m->nf);
+    double *pos = m->pos ? malloc(sizeof(double) * 3 * (size_t)nv) : NULL;
+    s->copy_of = malloc(sizeof(int) * (size_t)(ncopy + 1));
+    int *vo = realloc(s->at.vertex_order, sizeof(int) * (size_t)nv);
+    if (vo) s->at.vertex_order = vo;
+    double *as = realloc(s->at.angle_sum, sizeof(double) * (size_t)nv);
+    if (as) s->at.angle_sum = as;
+    osdm_status st = OSDM_OK;
+    if (!tri || (m->pos && !pos) || !s->copy_of || !vo || !as) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    memcpy(tri, m->tri, sizeof(int) * 3 * (size_t)m->nf);
+    if (pos) memcpy(pos, m->pos, sizeof(double) * 3 * (size_t)m->nv);
+    for (int v = m->nv; v < nv; ++v) {
+        s->at.vertex_order[v] = 0;
+        s->at.angle_sum[v] = 0;
+    }
+    s->at.nv = nv;
+    int next = m->nv;
+    for (int i = 0; i < s->npoles; ++i) {
+        const int p = s->pole_vertex[i], first = next;
+        for (int h = m->vert_he[p];;) { /* copies: p, then the rim vertices in order */
+            const int f = h / 3;
+            for (int k = 0; k < 3; ++k) {
+                const int u = m->tri[3 * f + k];
+                int j = first;
+                while (j < next && s->copy_of[j - m->nv] != u) ++j;
+                if (j == next) {
+                    s->copy_of[next - m->nv] = u;
+                    if (pos) memcpy(pos + 3 * next, m->pos + 3 * u, 3 * sizeof(double));
+                    ++next;
+                }
+                tri[3 * f + k] = j;
+            }
+            h = osdm_he_rotate_ccw(m, h);
+            if (h == m->vert_he[p]) break;
+        }
+    }
+    osdm_mesh_desc d = {nv, pos, m->nf, NULL, tri};
+    if ((st = osdm_mesh_create(&d, &s->cut, err))) goto done;
+    if (s->cut->nreoriented || memcmp(s->cut->tri, tri, sizeof(int) * 3 * (size_t)m->nf))
+        st = osdm_fail(err, OSDM_ERR_NUMERICAL, "spline: cutting the pole's star changed the triangles");
+done:
+    free(tri);
+    free(pos);
+    return st;
+}
+
 /* Control-point stencils over the domain mesh's vertices made stencils over the input's:
- * each phantom vertex replaced by its own stencil (phantom.h), equal indices merged. */
-static osdm_status compose_phantom_stencils(osdm_controlnet *cn, const osdm_phantom *ph, osdm_error *err)
+ * each phantom vertex replaced by its own stencil (phantom.h), a copy of a cut star
+ * (cut_stars) by its input vertex, equal indices merged. */
+static osdm_status compose_phantom_stencils(osdm_controlnet *cn, const osdm_phantom *ph, int nv_input,
+                                            const int *copy_of, osdm_error *err)
 {
     const int n = cn->stencil_offset[cn->ncp], nin = ph->nv_in;
     size_t cap = 0;
@@ -213,7 +327,8 @@ static osdm_status compose_phantom_stencils(osdm_controlnet *cn, const osdm_phan
             const double wk = cn->stencil_weight[k];
             const int j0 = v < nin ? 0 : ph->st_off[v - nin], j1 = v < nin ? 1 : ph->st_off[v - nin + 1];
             for (int j = j0; j < j1; ++j) {
-                const int b = v < nin ? v : ph->st_idx[j];
+                int b = v < nin ? v : ph->st_idx[j];
+                if (b >= nv_input) b = copy_of[b - nv_input];
                 const double wb = v < nin ? wk : wk * ph->st_w[j];
                 int q = start;
                 while (q < len && idx[q] != b) ++q;
@@ -288,7 +403,9 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
         if ((st = regularize(s, err))) goto fail;
     }
     if (use_cone && (st = add_cone_atlas(s, use_holo, err))) goto fail;
-    if ((st = osdm_phantom_extend(mesh, &s->at, &s->ph, err))) goto fail;
+    if (s->npoles > 0 && (st = cut_stars(s, err))) goto fail;
+    if (s->cut) s->dm = s->cut;
+    if ((st = osdm_phantom_extend(s->dm, &s->at, &s->ph, err))) goto fail;
     if (s->ph.dm) { /* the atlas and everything after it live on the domain mesh */
         osdm_atlas_free(&s->at);
         s->at = s->ph.at;
@@ -300,10 +417,12 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
         goto fail;
     double t4 = now_s();
     if ((st = osdm_controlnet_create(s->dm, &s->at, &s->kn, &s->cn, err))) goto fail;
-    if (s->ph.dm && (st = compose_phantom_stencils(&s->cn, &s->ph, err))) goto fail;
+    if (s->ph.dm && (st = compose_phantom_stencils(&s->cn, &s->ph, mesh->nv, s->copy_of, err))) goto fail;
     double t5 = now_s();
     osdm_patch_options po = {o.chart_faces, o.threads};
     if ((st = osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
+    if ((st = osdm_poles_create(mesh, s->dm, &s->at, &s->pt, s->pole_vertex, s->npoles, &s->poles, NULL, err)))
+        goto fail;
     double t6 = now_s();
 
     if ((st = finish_figures(s, err))) goto fail;
@@ -329,7 +448,7 @@ int osdm_spline_num_patches(const osdm_spline *s) { return s->pt.npatches; }
 
 int osdm_spline_face_evaluable(const osdm_spline *s, int face)
 {
-    return face >= 0 && face < s->m->nf && s->pt.patch_of_face[face] >= 0;
+    return face >= 0 && face < s->m->nf && (s->pt.patch_of_face[face] >= 0 || osdm_poles_has(&s->poles, face));
 }
 
 void osdm_spline_control_stencils(const osdm_spline *s, const int **offsets, const int **indices,
@@ -361,6 +480,7 @@ osdm_status osdm_spline_control_values(const osdm_spline *s, const double *base,
 int osdm_spline_patch_type(const osdm_spline *s, int face)
 {
     if (!osdm_spline_face_evaluable(s, face)) return -1;
+    if (osdm_poles_has(&s->poles, face)) return OSDM_PATCH_FILL;
     return s->pt.patch[s->pt.patch_of_face[face]].fillp >= 0 ? OSDM_PATCH_FILL : OSDM_PATCH_SPLINE;
 }
 
@@ -370,16 +490,23 @@ int osdm_spline_patch_vertices(const osdm_spline *s, int face, const int **cvs)
         if (cvs) *cvs = NULL;
         return 0;
     }
+    if (osdm_poles_has(&s->poles, face)) {
+        if (cvs) *cvs = s->poles.cv + s->poles.cv_off[face];
+        return s->poles.ncv[face];
+    }
     const osdm_patch *P = &s->pt.patch[s->pt.patch_of_face[face]];
     if (cvs) *cvs = s->pt.cv + P->cv_off;
     return P->ncv;
 }
 
-int osdm_spline_max_patch_size(const osdm_spline *s) { return s->pt.max_cv; }
+int osdm_spline_max_patch_size(const osdm_spline *s)
+{
+    return s->pt.max_cv > s->poles.max_cv ? s->pt.max_cv : s->poles.max_cv;
+}
 
 int osdm_spline_fast_path(const osdm_spline *s, int face, double u, double v)
 {
-    if (!osdm_spline_face_evaluable(s, face)) return 0;
+    if (!osdm_spline_face_evaluable(s, face) || osdm_poles_has(&s->poles, face)) return 0;
     int p = s->pt.patch_of_face[face];
     return s->pt.patch[p].bez_off >= 0 && osdm_patch_in_core(&s->pt, p, u, v);
 }
@@ -390,7 +517,7 @@ osdm_status osdm_spline_workspace_create(const osdm_spline *s, osdm_spline_works
     osdm_spline_workspace *ws = calloc(1, sizeof *ws);
     if (!ws) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     ws->s = s;
-    ws->w = malloc(sizeof(double) * 6 * (size_t)(s->pt.max_cv > 0 ? s->pt.max_cv : 1));
+    ws->w = malloc(sizeof(double) * 6 * (size_t)(osdm_spline_max_patch_size(s) + 1));
     osdm_status st = ws->w ? osdm_patch_ws_create(&s->pt, &ws->pw, err) : osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     if (st) {
         osdm_spline_workspace_destroy(ws);
@@ -419,14 +546,16 @@ osdm_status osdm_spline_evaluate_basis(const osdm_spline *s, int face, double u,
         return osdm_fail(err, OSDM_ERR_NONFINITE, "evaluate basis: (u, v) of face %d is not finite", face);
     if (ws && ws->s != s) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "evaluate basis: workspace of another spline");
     int p = s->pt.patch_of_face[face];
-    if (p < 0)
+    const int pole = osdm_poles_has(&s->poles, face);
+    if (p < 0 && !pole)
         return osdm_fail(err, OSDM_ERR_NOT_EVALUABLE, "face %d is not evaluable: %s", face,
                          osdm_patch_reason_text(s->pt.reason[face]));
     int nderiv = (wDuu || wDuv || wDvv) ? 2 : ((wDu || wDv) ? 1 : 0);
-    const int ncv = s->pt.patch[p].ncv;
+    const int ncv = osdm_spline_patch_vertices(s, face, NULL);
     double *dst[6] = {wP, wDu, wDv, wDuu, wDuv, wDvv};
     if (ws) {
-        osdm_status st = osdm_patch_eval_basis(&s->pt, p, u, v, nderiv, 0, ws->w, NULL, ws->pw, err);
+        osdm_status st = pole ? osdm_poles_eval_basis(&s->poles, &s->pt, face, u, v, nderiv, ws->w, ws->pw, err)
+                              : osdm_patch_eval_basis(&s->pt, p, u, v, nderiv, 0, ws->w, NULL, ws->pw, err);
         if (!st)
             for (int d = 0; d < 6; ++d)
                 if (dst[d]) memcpy(dst[d], ws->w + (size_t)d * ncv, sizeof(double) * (size_t)ncv);
@@ -437,7 +566,9 @@ osdm_status osdm_spline_evaluate_basis(const osdm_spline *s, int face, double u,
     if (!w) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     int slot;
     osdm_patch_ws *pw = osdm_spline_acquire_ws(s, &slot, err);
-    osdm_status st = pw ? osdm_patch_eval_basis(&s->pt, p, u, v, nderiv, 0, w, NULL, pw, err) : OSDM_ERR_OUT_OF_MEMORY;
+    osdm_status st = !pw  ? OSDM_ERR_OUT_OF_MEMORY
+                     : pole ? osdm_poles_eval_basis(&s->poles, &s->pt, face, u, v, nderiv, w, pw, err)
+                            : osdm_patch_eval_basis(&s->pt, p, u, v, nderiv, 0, w, NULL, pw, err);
     if (pw) osdm_spline_release_ws(s, slot, pw);
     if (!st)
         for (int d = 0; d < 6; ++d)
@@ -490,6 +621,7 @@ const osdm_knots *osdm_spline_knots(const osdm_spline *s) { return &s->kn; }
 const osdm_holomorphic *osdm_spline_holomorphic(const osdm_spline *s) { return &s->h; }
 const osdm_controlnet *osdm_spline_controlnet(const osdm_spline *s) { return &s->cn; }
 const osdm_patch_table *osdm_spline_patch_table(const osdm_spline *s) { return &s->pt; }
+const osdm_poles *osdm_spline_poles(const osdm_spline *s) { return &s->poles; }
 osdm_patch_ws *osdm_spline_workspace_patch(osdm_spline_workspace *ws) { return ws->pw; }
 
 /* A spline from saved parts (spline_parts.h): the patch-table stage of osdm_spline_create,

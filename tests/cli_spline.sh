@@ -93,10 +93,14 @@ expect 2 "$OSDM" eval "$T/torus.obj" --coords "$T/does-not-exist"
 expect 1 "$OSDM" eval "$T/torus.obj"
 expect 1 "$OSDM" eval --coords "$T/coords"
 expect 1 "$OSDM" eval "$T/torus.obj" --coords "$T/coords" --frobnicate
-# genus 0: no atlas yet -> invalid input (topology)
+# genus 0: no holomorphic atlas -> invalid input (topology); auto takes the cone metric and its pole
 printf '0 0.2 0.3\n' >"$T/one"
-expect 2 "$OSDM" eval "$SRC/tests/data/cube_quads.obj" --coords "$T/one"
-grep -q 'genus-0 surfaces are not supported yet' "$T/err" || fail "eval on genus 0: message"
+expect 2 "$OSDM" eval "$SRC/tests/data/cube_quads.obj" --coords "$T/one" --atlas holomorphic
+grep -q 'genus >= 1' "$T/err" || fail "eval on genus 0: message"
+expect 0 "$OSDM" tessellate "$SRC/tests/data/cube_quads.obj" --rate 3 -o "$T/cube.obj"
+w=$(watertight "$T/cube.obj") || fail "tessellate genus 0 (cube) not watertight: $w"
+set -- $w
+[ "$4" -eq 2 ] || fail "tessellate genus 0 (cube): Euler characteristic $4"
 
 # --- tessellate: watertight OBJ and PLY of closed genus-1 inputs
 expect 0 "$OSDM" tessellate "$T/torus.obj" --rate 3 -o "$T/t.obj"
@@ -124,24 +128,24 @@ if [ -f "$MESHES/eight.off" ]; then
     set -- $w
     [ "$4" -eq -2 ] || fail "tessellate eight.off: Euler characteristic: $w"
 fi
-# faces the spline does not cover (a genus-0 second component next to the torus) -> numerical
+# faces the spline does not cover (a genus-0 second component next to the torus, holomorphic atlas) -> numerical
 # failure, one line
 awk '{ print } END { printf "v 9 0 0\nv 11 0 0\nv 10 1 0\nv 10 -1 0\nv 10 0 1\nv 10 0 -1\n" }' "$T/torus.obj" >"$T/mixed.obj"
 nv=$(grep -c '^v ' "$T/torus.obj")
 awk -v o="$nv" 'BEGIN { split("1 3 5 3 2 5 2 4 5 4 1 5 3 1 6 2 3 6 4 2 6 1 4 6", f, " ");
     for (i = 1; i <= 24; i += 3) printf "f %d %d %d\n", o + f[i], o + f[i + 1], o + f[i + 2] }' >>"$T/mixed.obj"
-expect 3 "$OSDM" tessellate "$T/mixed.obj" --rate 1 -o "$T/h.obj"
+expect 3 "$OSDM" tessellate "$T/mixed.obj" --rate 1 -o "$T/h.obj" --atlas holomorphic
 [ "$(wc -l <"$T/err")" -eq 1 ] || fail "tessellate mixed.obj: one-line error expected"
 grep -q 'not evaluable' "$T/err" || fail "tessellate mixed.obj: message"
 # and eval on such a face
 face=$(sed -n 's/.*face \([0-9]*\) is not evaluable.*/\1/p' "$T/err")
 printf '%s 0.3 0.3\n' "$face" >"$T/sing"
-expect 3 "$OSDM" eval "$T/mixed.obj" --coords "$T/sing"
+expect 3 "$OSDM" eval "$T/mixed.obj" --coords "$T/sing" --atlas holomorphic
 [ "$(wc -l <"$T/err")" -eq 1 ] || fail "eval on a face not covered: one-line error expected"
 expect 1 "$OSDM" tessellate "$T/torus.obj" --rate 2 -o "$T/t.stl"
 expect 1 "$OSDM" tessellate "$T/torus.obj" -o "$T/t.obj"
 expect 1 "$OSDM" tessellate "$T/torus.obj" --rate 0 -o "$T/t.obj"
-expect 2 "$OSDM" tessellate "$SRC/tests/data/cube_quads.obj" --rate 2 -o "$T/c.obj"
+expect 2 "$OSDM" tessellate "$SRC/tests/data/cube_quads.obj" --rate 2 -o "$T/c.obj" --atlas holomorphic
 
 # --- bench, the spline alone: placeholder-free JSON with the figures
 expect 0 "$OSDM" bench "$T/torus.obj" --spline-only --json --rate 1

@@ -68,7 +68,7 @@ typedef struct st_spline {
     double diag;  /* bounding-box diagonal of the base mesh */
 } st_spline;
 
-static inline int st_build(st_spline *c, osdm_mesh *m, int degree, int chart_faces)
+static inline int st_build_atlas(st_spline *c, osdm_mesh *m, int degree, int chart_faces, osdm_atlas_kind atlas)
 {
     memset(c, 0, sizeof *c);
     c->m = m;
@@ -76,6 +76,7 @@ static inline int st_build(st_spline *c, osdm_mesh *m, int degree, int chart_fac
     osdm_spline_options_default(&o);
     o.degree = degree;
     o.chart_faces = chart_faces;
+    o.atlas = atlas;
     osdm_error err = {OSDM_OK, ""};
     if (osdm_spline_create(m, &o, &c->s, &err)) {
         fprintf(stderr, "spline: %s\n", err.message);
@@ -95,6 +96,11 @@ static inline int st_build(st_spline *c, osdm_mesh *m, int degree, int chart_fac
         }
     c->diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
     return 0;
+}
+
+static inline int st_build(st_spline *c, osdm_mesh *m, int degree, int chart_faces)
+{
+    return st_build_atlas(c, m, degree, chart_faces, OSDM_ATLAS_AUTO);
 }
 
 static inline void st_free(st_spline *c)

@@ -266,6 +266,7 @@ static void test_round_trip_polygons(void **state)
         osdm_spline_options_default(&o);
         o.degree = 2;
         o.chart_faces = 40;
+        o.atlas = OSDM_ATLAS_HOLOMORPHIC; /* (saving the cone-metric atlas is not supported yet) */
         if (osdm_spline_create(c.m, &o, &c.s, &err)) fail_msg("spline: %s", err.message);
         assert_int_equal(osdm_spline_save(c.s, &c.buf, &c.size, &err), OSDM_OK);
         round_trip(&c, 0, pos);

@@ -31,6 +31,7 @@ static void check_net(osdm_mesh *m, const char *name, int n)
     osdm_spline_options o;
     osdm_spline_options_default(&o);
     o.degree = n;
+    o.atlas = OSDM_ATLAS_HOLOMORPHIC; /* the count formula below is over the form's components */
     osdm_spline *s;
     osdm_error err;
     if (osdm_spline_create(m, &o, &s, &err)) fail_msg("%s: %s", name, err.message);
@@ -253,8 +254,8 @@ static void test_singular_faces(void **state)
     (void)state;
     osdm_mesh *m = torus_and_octahedron();
     assert_non_null(m);
-    st_spline c;
-    assert_int_equal(st_build(&c, m, 3, 0), 0);
+    st_spline c; /* the holomorphic atlas: the octahedron stays uncovered */
+    assert_int_equal(st_build_atlas(&c, m, 3, 0, OSDM_ATLAS_HOLOMORPHIC), 0);
     const osdm_spline *s = c.s;
     const osdm_atlas *a = osdm_spline_atlas(s);
     int nbad = 0, first_bad = -1, first_good = -1;
@@ -323,17 +324,16 @@ static void test_refusals(void **state)
     test_mesh t = tm_octahedron(), d = tm_disk(3, 8);
     osdm_error err;
     for (int i = 0; i < 2; ++i) {
-        /* closed genus 0: no atlas yet, with either choice; the disk has no holomorphic atlas */
+        /* genus 0 and a disk have no holomorphic atlas (the default, auto, takes the cone metric) */
         osdm_mesh *m = tm_build(i ? &d : &t, &err);
         assert_non_null(m);
         osdm_spline_options o;
         osdm_spline_options_default(&o);
-        o.atlas = i ? OSDM_ATLAS_HOLOMORPHIC : OSDM_ATLAS_AUTO;
+        o.atlas = OSDM_ATLAS_HOLOMORPHIC;
         osdm_spline *s = (osdm_spline *)&err; /* must be reset */
         assert_int_equal(osdm_spline_create(m, &o, &s, &err), OSDM_ERR_TOPOLOGY);
         assert_null(s);
-        assert_non_null(strstr(err.message, i ? "holomorphic atlas needs a closed surface of genus >= 1"
-                                               : "closed genus-0 surfaces are not supported yet"));
+        assert_non_null(strstr(err.message, "holomorphic atlas needs a closed surface of genus >= 1"));
         osdm_mesh_destroy(m);
     }
     tm_free(&t);
