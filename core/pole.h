@@ -38,7 +38,7 @@
 #include "fill.h"
 #include "patch.h"
 
-#define OSDM_POLE_RATIO 1.45      /* r_out / r_in */
+#define OSDM_POLE_RATIO 1.3       /* r_out / r_in (measured on spot.obj: max |H| in the disk 1.39 x p95 at 1.3, 4.26 x at 1.45 and 2) */
 #define OSDM_POLE_RIM_MARGIN 0.98 /* r_out / distance from c to the rim */
 
 /* The vertex whose star a closed genus-0 component loses. Rule: among the
