@@ -14,7 +14,7 @@
 
 #include "error.h"
 #include "patch.h"
-#include "pole.h"
+#include "spline_face.h"
 
 osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *faces, const double *uv,
                                  const double *control, int ncomp, const osdm_eval_output *out, int threads,
@@ -23,7 +23,6 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
     if (!s || !out || npoints < 0 || ncomp < 1 || !control || (npoints > 0 && (!faces || !uv)))
         return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "evaluate: NULL argument, npoints < 0 or ncomp < 1");
     const osdm_patch_table *t = osdm_spline_patch_table(s);
-    const osdm_poles *poles = osdm_spline_poles(s);
     const int nf = osdm_spline_num_faces(s), nc = t->ncoef;
     for (int i = 0; i < npoints; ++i) {
         if (faces[i] < 0 || faces[i] >= nf)
@@ -77,7 +76,7 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
         osdm_error e = {OSDM_OK, ""};
         int slot = -1;
         double *tmp = malloc(sizeof(double) * 6 * (size_t)ncomp);
-        double *pw = malloc(sizeof(double) * 6 * (size_t)(poles->max_cv + 1)); /* a pole face's weights */
+        double *pw = malloc(sizeof(double) * 6 * (size_t)(osdm_spline_max_patch_size(s) + 1)); /* face layer */
         osdm_patch_ws *ws = tmp && pw ? osdm_spline_acquire_ws(s, &slot, &e) : NULL;
         osdm_status st = !tmp || !pw ? osdm_fail(&e, OSDM_ERR_OUT_OF_MEMORY, "out of memory") : (ws ? OSDM_OK : e.status);
         int my_bad = npoints;
@@ -87,9 +86,11 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
         for (int i = 0; i < npoints; ++i) {
             if (st) continue;
             const int p = t->patch_of_face[faces[i]];
-            if (osdm_poles_has(poles, faces[i])) { /* a pole's fill: through its basis weights */
-                const int f = faces[i], ncv = poles->ncv[f], *cv = poles->cv + poles->cv_off[f];
-                st = osdm_poles_eval_basis(poles, t, f, uv[2 * i], uv[2 * i + 1], nderiv, pw, ws, &e);
+            if (!osdm_spline_face_direct(s, faces[i]) && osdm_spline_face_evaluable(s, faces[i])) {
+                /* a refined face or a pole's fill: through the face layer's basis weights */
+                const int *cv;
+                const int f = faces[i], ncv = osdm_spline_patch_vertices(s, f, &cv);
+                st = osdm_spline_face_basis(s, f, uv[2 * i], uv[2 * i + 1], nderiv, pw, ws, &e);
                 for (int d = 0; d < 6 && !st; ++d)
                     if (dst[d])
                         for (int c = 0; c < ncomp; ++c) {
@@ -99,7 +100,7 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
                         }
                 continue;
             }
-            if (p < 0) {
+            if (p < 0 || !osdm_spline_face_direct(s, faces[i])) {
                 if (i < my_bad) my_bad = i;
                 for (int d = 0; d < 6; ++d)
                     if (dst[d])

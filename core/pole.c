@@ -188,6 +188,64 @@ oom:
     return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
 }
 
+/* The centre of the inversion: the developed position of the vertex farthest from the pole
+ * (hops), the image of the far side, where the flat map concentrates the rest of the surface
+ * (a Moebius freedom of the flattening: the rim's centroid need not be near it). Develops the
+ * domain faces from rim face f0 (frame map m0) until a face holding that vertex. 1 on failure. */
+static int antipode_position(const osdm_mesh *m, const osdm_mesh *dm, const osdm_atlas *a, int p, int f0,
+                             const osdm_rigid2 *m0, double c[2])
+{
+    int *dist = malloc(sizeof(int) * (size_t)m->nv), *queue = malloc(sizeof(int) * (size_t)m->nv);
+    int *flist = malloc(sizeof(int) * (size_t)m->nf);
+    osdm_rigid2 *fmap = malloc(sizeof *fmap * (size_t)m->nf);
+    unsigned char *seen = calloc((size_t)m->nf + 1, 1);
+    int bad = 1;
+    if (!dist || !queue || !flist || !fmap || !seen) goto done;
+    for (int v = 0; v < m->nv; ++v) dist[v] = -1;
+    int n = 0, far = p;
+    dist[p] = 0;
+    queue[n++] = p;
+    for (int head = 0; head < n; ++head) {
+        const int x = queue[head], h0 = m->vert_he[x];
+        if (dist[x] > dist[far] || (dist[x] == dist[far] && x < far)) far = x;
+        for (int h = h0; h >= 0;) {
+            const int y = osdm_he_dest(m, h);
+            if (dist[y] < 0) {
+                dist[y] = dist[x] + 1;
+                queue[n++] = y;
+            }
+            h = osdm_he_rotate_ccw(m, h);
+            if (h == h0) break;
+        }
+    }
+    int nfl = 0;
+    flist[nfl] = f0;
+    fmap[nfl++] = *m0;
+    seen[f0] = 1;
+    for (int head = 0; head < nfl && bad; ++head) {
+        const int f = flist[head];
+        for (int k = 0; k < 3; ++k)
+            if (m->tri[3 * f + k] == far) {
+                osdm_rigid2_apply(&fmap[head], a->corner + 6 * f + 2 * k, c);
+                bad = 0;
+            }
+        for (int k = 0; k < 3 && bad; ++k) {
+            const int h = 3 * f + k, g = dm->twin[h];
+            if (g < 0 || g / 3 >= m->nf || seen[g / 3] || !a->in_domain[g / 3]) continue;
+            seen[g / 3] = 1;
+            flist[nfl] = g / 3;
+            fmap[nfl++] = osdm_rigid2_compose(&fmap[head], &a->to_face[h]);
+        }
+    }
+done:
+    free(dist);
+    free(queue);
+    free(flist);
+    free(fmap);
+    free(seen);
+    return bad;
+}
+
 /* One pole: star, rim, frame, band. Returns 1 when the geometry does not allow a fill. */
 static int pole_geometry(osdm_pole *P, const osdm_mesh *m, const osdm_mesh *dm, const osdm_atlas *a,
                          const osdm_patch_table *pt, int vertex, osdm_status *st, osdm_error *err)
@@ -273,20 +331,15 @@ static int pole_geometry(osdm_pole *P, const osdm_mesh *m, const osdm_mesh *dm, 
         osdm_rigid2_apply(&rmap[i], a->corner + 6 * G + 2 * ((g % 3 + 1) % 3), rim + 2 * i); /* dest(g) = a_i */
     }
     {
-        double A = 0, cx = 0, cy = 0;
+        double A = 0; /* signed area: negative when the domain lies inside the rim */
         for (int i = 0; i < val; ++i) {
             const double *p = rim + 2 * i, *q = rim + 2 * ((i + 1) % val);
-            const double w = p[0] * q[1] - q[0] * p[1];
-            A += w;
-            cx += (p[0] + q[0]) * w;
-            cy += (p[1] + q[1]) * w;
+            A += p[0] * q[1] - q[0] * p[1];
         }
-        if (!(A < 0)) { /* the domain must lie inside the rim */
+        if (!(A < 0) || antipode_position(m, dm, a, vertex, rimf[0], &rmap[0], P->c)) {
             bad = 1;
             goto done;
         }
-        P->c[0] = cx / (3 * A);
-        P->c[1] = cy / (3 * A);
         double wind = 0, dmin = INFINITY;
         for (int i = 0; i < val; ++i) {
             const double *p = rim + 2 * i, *q = rim + 2 * ((i + 1) % val);

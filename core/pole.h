@@ -8,16 +8,18 @@
  * outside of the rim: p to infinity. The uniformising coordinate there is the
  * inversion
  *     xi = s / (z - c)
- * (a cone of order k = -2: psi = (z - c)^(1 / (k + 1))), c the rim polygon's
- * area centroid (in the frame of one rim face, the band developed around it),
- * s = r_in. Around the rim the surface is
+ * (a cone of order k = -2: psi = (z - c)^(1 / (k + 1))), c the developed
+ * position of the vertex farthest from p (hops; in the frame of one rim face):
+ * the flat map concentrates the far side of the surface around one point, not
+ * necessarily near the rim's centroid (decimated-knight.off: the centroid put
+ * 985 of its 1000 faces in the band, this c 57), s = r_in. Around the rim the surface is
  *     S = F + b(r) (P(xi) - F),   r = |z - c|,
  * F the spline, b the C^2 radial step from 0 at r_in to 1 at r_out, and P a
  * polynomial of degree OSDM_FILL_DEGREE in xi fitted to F on the band
  * r_in <= r <= r_out exactly as the cone fills are (fill.h: least squares on a
  * barycentric grid, thin-plate smoothing on |xi| < 1, constants exact), so a
  * fixed linear map of the control points. r_out is OSDM_POLE_RIM_MARGIN times the
- * distance from c to the rim and r_in = r_out / OSDM_POLE_RATIO, so the band
+ * distance from c to the rim (c must lie inside the rim) and r_in = r_out / OSDM_POLE_RATIO, so the band
  * lies inside the domain, near the rim: on the surface, a ring around the
  * removed star. The star's faces are P alone, through the map of star face
  * (p, a, b) with barycentric coordinates (l_p, l_a, l_b)

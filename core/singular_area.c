@@ -6,7 +6,7 @@
 
 #include "error.h"
 #include "patch.h"
-#include "pole.h"
+#include "spline_face.h"
 
 static double cross_norm(const double *a, const double *b)
 {
@@ -19,20 +19,18 @@ osdm_status osdm_spline_singular_area_fraction(const osdm_spline *s, double *fra
     if (!s || !fraction) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "singular area: NULL argument");
     *fraction = 0;
     const osdm_mesh *m = osdm_spline_mesh(s);
-    const osdm_patch_table *t = osdm_spline_patch_table(s);
-    const osdm_poles *poles = osdm_spline_poles(s);
     const double *pos = osdm_mesh_positions(m);
     const int nf = osdm_spline_num_faces(s);
-    int npf = 0; /* faces of the poles' disks */
-    for (int f = 0; f < nf; ++f) npf += osdm_poles_has(poles, f);
-    if (!pos || t->nfillpatches + npf == 0) return OSDM_OK;
+    int nfill = 0; /* faces with a fill */
+    for (int f = 0; f < nf; ++f) nfill += osdm_spline_patch_type(s, f) == OSDM_PATCH_FILL;
+    if (!pos || nfill == 0) return OSDM_OK;
     /* whole surface: the 3-point Gauss rule per evaluable face; disks: a barycentric midpoint
-     * grid (G^2 subtriangles) on every fill patch, the points inside the disk r < r2 */
+     * grid (G^2 subtriangles) on every fill face, the points inside a disk (spline_face.h) */
     enum { G = 24 };
     const int ncp = osdm_spline_num_control_points(s);
     int np = 0;
     for (int f = 0; f < nf; ++f) np += 3 * osdm_spline_face_evaluable(s, f);
-    const int nd = (t->nfillpatches + npf) * G * G;
+    const int nd = nfill * G * G;
     double *ctrl = malloc(sizeof(double) * 3 * (size_t)(ncp + 1));
     int *faces = malloc(sizeof(int) * (size_t)(np + nd + 1));
     double *uv = malloc(sizeof(double) * 2 * (size_t)(np + nd + 1));
@@ -57,31 +55,14 @@ osdm_status osdm_spline_singular_area_fraction(const osdm_spline *s, double *fra
         }
     }
     const int k0 = k;
-    for (int i = 0; i < t->nfillpatches; ++i) {
-        const osdm_fill_patch *FP = &t->fillpatch[i];
-        const osdm_patch *P = &t->patch[FP->patch];
+    for (int f = 0; f < nf; ++f) {
+        if (osdm_spline_patch_type(s, f) != OSDM_PATCH_FILL) continue;
         for (int a = 0; a < G; ++a)
             for (int b = 0; a + b < G; ++b)
                 for (int up = 0; up < 2 && a + b + up < G; ++up) {
                     /* centroid of the lower (up = 0) or upper subtriangle of cell (a, b) */
                     const double u = (a + (up ? 2.0 : 1.0) / 3) / G, v = (b + (up ? 2.0 : 1.0) / 3) / G;
-                    double l0 = 1 - u - v;
-                    double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
-                    if (hypot(x[0] - FP->g.z[0], x[1] - FP->g.z[1]) >= FP->g.r2) continue;
-                    faces[k] = P->face;
-                    uv[2 * k] = u;
-                    uv[2 * k + 1] = v;
-                    wt[k] = 0.5 / (G * G);
-                    ++k;
-                }
-    }
-    for (int f = 0; f < nf; ++f) {
-        if (!osdm_poles_has(poles, f)) continue;
-        for (int a = 0; a < G; ++a)
-            for (int b = 0; a + b < G; ++b)
-                for (int up = 0; up < 2 && a + b + up < G; ++up) {
-                    const double u = (a + (up ? 2.0 : 1.0) / 3) / G, v = (b + (up ? 2.0 : 1.0) / 3) / G;
-                    if (!osdm_poles_in_disk(poles, f, u, v)) continue;
+                    if (!osdm_spline_face_in_disk(s, f, u, v)) continue;
                     faces[k] = f;
                     uv[2 * k] = u;
                     uv[2 * k + 1] = v;

@@ -13,6 +13,8 @@
 #include "patch.h"
 #include "phantom.h"
 #include "pole.h"
+#include "refine.h"
+#include "spline_face.h"
 #include "spline_parts.h"
 
 #define SPLINE_PI 3.14159265358979323846
@@ -20,7 +22,14 @@
 
 struct osdm_spline {
     const osdm_mesh *m;     /* the input mesh: faces and base vertices of the API */
-    const osdm_mesh *dm;    /* the domain mesh the atlas and everything after it live on: m, or ph.dm */
+    const osdm_mesh *base;  /* m, or m refined (rm): the faces the patches and fills belong to */
+    const osdm_mesh *dm;    /* the domain mesh the atlas and everything after it live on: base, cut or ph.dm */
+    osdm_mesh *rm;          /* the refined mesh (refine.h), or NULL */
+    osdm_refinement ref;
+    osdm_facemap fm;        /* input face -> children of base (empty without refinement) */
+    int *fcv_off, *fcv_n, *fcv; /* per input face with several children: the union of their control points */
+    int *fpos_off, *fpos;   /* per child entry k of fm: composite index of the child's control points */
+    int fmax_cv;
     osdm_phantom ph;        /* the phantom strip beyond m's boundary (empty without one) */
     osdm_mesh *cut;         /* m with the poles' stars cut off onto vertex copies (genus 0), or NULL */
     int *copy_of;           /* cut->nv - m->nv: the input vertex of each copy */
@@ -83,6 +92,14 @@ void osdm_spline_destroy(osdm_spline *s)
     osdm_phantom_free(&s->ph);
     osdm_poles_free(&s->poles);
     osdm_mesh_destroy(s->cut);
+    osdm_mesh_destroy(s->rm);
+    osdm_refinement_free(&s->ref);
+    osdm_facemap_free(&s->fm);
+    free(s->fcv_off);
+    free(s->fcv_n);
+    free(s->fcv);
+    free(s->fpos_off);
+    free(s->fpos);
     free(s->copy_of);
     free(s->pole_vertex);
     free(s->cones);
@@ -103,7 +120,11 @@ static osdm_status finish_figures(osdm_spline *s, osdm_error *err)
         s->sing[i].component = s->h.sing[i].component;
         s->sing[i].cone_angle = 2 * SPLINE_PI * (s->h.sing[i].order + 1);
     }
-    for (int i = 0; i < s->ncones; ++i) s->sing[s->h.nsing + i] = s->cones[i];
+    for (int i = 0; i < s->ncones; ++i) {
+        s->sing[s->h.nsing + i] = s->cones[i];
+        int *v = &s->sing[s->h.nsing + i].vertex; /* a refined vertex: report an end of its edge */
+        while (*v >= s->m->nv) *v = s->ref.vedge[2 * (*v - s->m->nv)];
+    }
     osdm_spline_info *in = &s->info;
     /* components by atlas: the holomorphic form's, the rest of those the atlas covers */
     int *covered = calloc((size_t)s->m->ncomp + 1, sizeof *covered);
@@ -119,11 +140,10 @@ static osdm_status finish_figures(osdm_spline *s, osdm_error *err)
     free(covered);
     in->degree = s->degree;
     in->control_points = s->cn.ncp;
-    in->patches = s->pt.npatches;
-    in->fill_patches = s->pt.nfillpatches;
-    for (int i = 0; i < s->poles.npoles; ++i) {
-        in->patches += s->poles.pole[i].nstar;
-        in->fill_patches += s->poles.pole[i].nstar + s->poles.pole[i].nband;
+    in->patches = in->fill_patches = 0;
+    for (int f = 0; f < s->m->nf; ++f) {
+        in->patches += osdm_spline_face_evaluable(s, f);
+        in->fill_patches += osdm_spline_patch_type(s, f) == OSDM_PATCH_FILL;
     }
     in->max_patch_size = osdm_spline_max_patch_size(s);
     in->knot_min_margin = s->kn.min_margin;
@@ -154,31 +174,129 @@ static osdm_status regularize(osdm_spline *s, osdm_error *err)
     return st;
 }
 
+/* Grows the atlas of mesh m to the sizes of its refinement (new faces outside the domain,
+ * new vertices regular): the holomorphic part before it is merged with the refined cone part. */
+static osdm_status grow_atlas(osdm_atlas *a, int nf, int nv, osdm_error *err)
+{
+    double *c = realloc(a->corner, sizeof(double) * 6 * (size_t)nf);
+    if (c) a->corner = c;
+    osdm_rigid2 *t = realloc(a->to_face, sizeof(osdm_rigid2) * 3 * (size_t)nf);
+    if (t) a->to_face = t;
+    unsigned char *d = realloc(a->in_domain, (size_t)nf), *fl = realloc(a->flipped, (size_t)nf + 1);
+    if (d) a->in_domain = d;
+    if (fl) a->flipped = fl;
+    int *vo = realloc(a->vertex_order, sizeof(int) * (size_t)nv);
+    if (vo) a->vertex_order = vo;
+    double *as = realloc(a->angle_sum, sizeof(double) * (size_t)nv);
+    if (as) a->angle_sum = as;
+    if (!c || !t || !d || !fl || !vo || !as) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int f = a->nf; f < nf; ++f) {
+        memset(a->corner + 6 * f, 0, 6 * sizeof(double));
+        for (int k = 0; k < 3; ++k) a->to_face[3 * f + k] = osdm_rigid2_identity();
+        a->in_domain[f] = 0;
+        a->flipped[f] = 0;
+    }
+    for (int v = a->nv; v < nv; ++v) {
+        a->vertex_order[v] = 0;
+        a->angle_sum[v] = 0;
+    }
+    a->nf = nf;
+    a->nv = nv;
+    return OSDM_OK;
+}
+
+#define SPLINE_REFINE_ROUNDS 4
+#define SPLINE_POLE_STAR_AREA 2e-4 /* a pole's star is refined until at most this share of its component */
+#define SPLINE_POLE_ROUNDS 3
+
+/* Halves the spokes and then the link edges of pole vertex v's star (refine.h) until it holds at most
+ * SPLINE_POLE_STAR_AREA of its component's area (3-D; SPLINE_POLE_ROUNDS at most): the
+ * removed star, and with it the fill, gets small. */
+static osdm_status refine_pole_star(osdm_spline *s, const osdm_mesh *m0, int v, osdm_error *err)
+{
+    osdm_refinement *r = &s->ref;
+    if (!r->pos) return OSDM_OK;
+    const int c = m0->vert_comp[v];
+    double total = 0;
+    for (int t = 0; t < m0->nf; ++t)
+        if (m0->tri_comp[t] == c) {
+            const double *a = r->pos + 3 * m0->tri[3 * t], *b = r->pos + 3 * m0->tri[3 * t + 1],
+                         *d = r->pos + 3 * m0->tri[3 * t + 2];
+            double x[3], y[3];
+            for (int k = 0; k < 3; ++k) {
+                x[k] = b[k] - a[k];
+                y[k] = d[k] - a[k];
+            }
+            total += 0.5 * sqrt(pow(x[1] * y[2] - x[2] * y[1], 2) + pow(x[2] * y[0] - x[0] * y[2], 2) +
+                                pow(x[0] * y[1] - x[1] * y[0], 2));
+        }
+    for (int round = 0; round < SPLINE_POLE_ROUNDS; ++round) {
+        double star = 0;
+        int nb[64], ln[128], n = 0, nl = 0; /* spokes' other ends; link edges (pairs) */
+        for (int t = 0; t < r->nf; ++t)
+            for (int k = 0; k < 3; ++k) {
+                if (r->tri[3 * t + k] != v) continue;
+                const double *a = r->pos + 3 * v, *b = r->pos + 3 * r->tri[3 * t + (k + 1) % 3],
+                             *d = r->pos + 3 * r->tri[3 * t + (k + 2) % 3];
+                double x[3], y[3];
+                for (int q = 0; q < 3; ++q) {
+                    x[q] = b[q] - a[q];
+                    y[q] = d[q] - a[q];
+                }
+                star += 0.5 * sqrt(pow(x[1] * y[2] - x[2] * y[1], 2) + pow(x[2] * y[0] - x[0] * y[2], 2) +
+                                   pow(x[0] * y[1] - x[1] * y[0], 2));
+                if (n < 64) {
+                    nb[n++] = r->tri[3 * t + (k + 1) % 3];
+                    ln[nl++] = r->tri[3 * t + (k + 1) % 3];
+                    ln[nl++] = r->tri[3 * t + (k + 2) % 3];
+                }
+            }
+        if (star <= SPLINE_POLE_STAR_AREA * total) break;
+        /* its spokes halved, then its old link edges (no longer in faces of p): p keeps its valence */
+        for (int i = 0; i < n; ++i)
+            if (osdm_refinement_split(r, v, nb[i], err) == -2) return OSDM_ERR_OUT_OF_MEMORY;
+        for (int i = 0; i < nl / 2; ++i)
+            if (osdm_refinement_split(r, ln[2 * i], ln[2 * i + 1], err) == -2) return OSDM_ERR_OUT_OF_MEMORY;
+    }
+    return OSDM_OK;
+}
+
 /* The flat cone-metric atlas (conemetric.h) on the components the holomorphic atlas
  * does not cover (all of them when there is none), merged into s->at. A closed genus-0
- * component loses the star of its pole vertex (pole.h); when the flat metric fails
- * (degenerate triangles next to the rim), the next candidate vertex is tried, twice. */
+ * component loses the star of its pole vertex (pole.h), with a free rim. Where the
+ * flat metric's triangle inequality fails on a few faces, or a boundary vertex's angle
+ * leaves no room for the phantom strip, the domain is refined there (refine.h: the
+ * longest 3-D edge of each such face, the boundary edges at each such vertex) and the
+ * metric solved again, up to SPLINE_REFINE_ROUNDS times. */
 static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err)
 {
-    const osdm_mesh *m = s->m;
-    unsigned char *dom = malloc((size_t)m->nf + 1), *skip = calloc((size_t)m->nv + 1, 1);
-    s->pole_vertex = malloc(sizeof(int) * (size_t)(m->ncomp + 1));
-    if (!dom || !skip || !s->pole_vertex) {
-        free(dom);
-        free(skip);
-        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-    }
+    const osdm_mesh *m0 = s->m;
+    osdm_status st = osdm_refinement_init(m0, &s->ref, err);
+    if (st) return st;
+    s->pole_vertex = malloc(sizeof(int) * (size_t)(m0->ncomp + 1));
+    if (!s->pole_vertex) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     osdm_atlas ca;
     osdm_cone_report rep;
-    osdm_status st;
-    for (int attempt = 0;; ++attempt) {
-        for (int t = 0; t < m->nf; ++t) dom[t] = have_holo ? !s->at.in_domain[t] : 1;
-        s->npoles = 0;
-        for (int c = 0; c < m->ncomp; ++c) {
-            if (m->comp[c].boundary_loops != 0 || m->comp[c].genus != 0) continue;
-            const int v = osdm_pole_choose(m, c, skip);
-            if (v < 0 || !dom[m->vert_he[v] / 3]) continue;
-            s->pole_vertex[s->npoles++] = v;
+    memset(&ca, 0, sizeof ca);
+    memset(&rep, 0, sizeof rep);
+    osdm_mesh *rm = NULL;
+    /* poles: chosen on the input, their stars refined (spokes halved) until small */
+    s->npoles = 0;
+    for (int c = 0; c < m0->ncomp; ++c) {
+        if (m0->comp[c].boundary_loops != 0 || m0->comp[c].genus != 0) continue;
+        const int v = osdm_pole_choose(m0, c, NULL);
+        if (v < 0 || (have_holo && s->at.in_domain[m0->vert_he[v] / 3])) continue;
+        s->pole_vertex[s->npoles++] = v;
+        if ((st = refine_pole_star(s, m0, v, err))) return st;
+    }
+    if (s->ref.nf > m0->nf && (st = osdm_refinement_mesh(&s->ref, &rm, err))) return st;
+    for (int round = 0;; ++round) {
+        const osdm_mesh *m = rm ? rm : m0;
+        unsigned char *dom = malloc((size_t)m->nf + 1);
+        if (!dom) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        for (int t = 0; t < m->nf; ++t) dom[t] = !(have_holo && t < m0->nf && s->at.in_domain[t]);
+        for (int i = 0; i < s->npoles; ++i) {
+            const int v = s->pole_vertex[i];
             for (int h = m->vert_he[v];;) {
                 dom[h / 3] = 0;
                 h = osdm_he_rotate_ccw(m, h);
@@ -188,24 +306,57 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
         osdm_conemetric_options co;
         osdm_conemetric_options_default(&co);
         co.free_cut_boundary = 1;
+        co.allow_degenerate = 1;
         st = osdm_atlas_from_cone_metric(m, dom, &co, &ca, &rep, err);
-        if (st != OSDM_ERR_NUMERICAL || s->npoles == 0 || attempt == 2) break;
+        free(dom);
+        if (st) break;
+        /* what to refine: degenerate faces, boundary vertices with too small an outer angle */
+        int nsplit = 0;
+        for (int t = 0; t < m->nf && round < SPLINE_REFINE_ROUNDS && !st; ++t) {
+            if (!ca.in_domain[t] || !ca.flipped[t]) continue;
+            int best = 0;
+            for (int k = 1; k < 3; ++k)
+                if (osdm_mesh_he_length(m, 3 * t + k) > osdm_mesh_he_length(m, 3 * t + best)) best = k;
+            const int r = osdm_refinement_split(&s->ref, m->tri[3 * t + best], m->tri[3 * t + (best + 1) % 3], err);
+            if (r == -2) st = OSDM_ERR_OUT_OF_MEMORY;
+            nsplit += r >= 0;
+        }
+        for (int l = 0; l < m->nloops && !st && round < SPLINE_REFINE_ROUNDS; ++l)
+            for (int i = m->loop_offset[l]; i < m->loop_offset[l + 1]; ++i) {
+                const int h = m->loop_he[i], v = m->tri[h];
+                if (!ca.in_domain[h / 3] || 2 * SPLINE_PI - ca.angle_sum[v] >= OSDM_PHANTOM_MIN_ANGLE) continue;
+                const int hp = m->loop_he[i > m->loop_offset[l] ? i - 1 : m->loop_offset[l + 1] - 1];
+                /* both boundary edges at v (one may be split already, from its other end) */
+                const int r1 = osdm_refinement_split(&s->ref, v, m->tri[osdm_he_next(h)], err);
+                const int r2 = osdm_refinement_split(&s->ref, m->tri[hp], v, err);
+                if (r1 == -2 || r2 == -2) st = OSDM_ERR_OUT_OF_MEMORY;
+                nsplit += (r1 >= 0) + (r2 >= 0);
+            }
+        if (st || nsplit == 0) break;
+        osdm_atlas_free(&ca);
         osdm_cone_report_free(&rep);
-        for (int i = 0; i < s->npoles; ++i) skip[s->pole_vertex[i]] = 1;
+        osdm_mesh_destroy(rm);
+        rm = NULL;
+        if ((st = osdm_refinement_mesh(&s->ref, &rm, err))) break;
     }
-    free(dom);
-    free(skip);
+    s->rm = rm;
     if (st == OSDM_ERR_TOPOLOGY) { /* nothing left to cover */
         osdm_cone_report_free(&rep);
         s->npoles = 0;
         if (have_holo) return OSDM_OK;
         return osdm_fail(err, OSDM_ERR_TOPOLOGY, "spline: no component to cover (%s)", err ? err->message : "");
     }
+    if (!st && rep.solve.degenerate_faces > 0)
+        st = osdm_fail(err, OSDM_ERR_NUMERICAL,
+                       "flat metric: triangle inequality fails at face %d after convergence (%d faces, after %d "
+                       "refinements)",
+                       rep.solve.first_degenerate, rep.solve.degenerate_faces, SPLINE_REFINE_ROUNDS);
     if (!st) {
         s->info.cone_metric_residual = rep.solve.residual;
         s->info.cone_metric_iterations = rep.solve.iterations;
         s->cones = calloc((size_t)(rep.ncones + s->npoles) + 1, sizeof *s->cones);
         if (!s->cones) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        const osdm_mesh *m = rm ? rm : m0;
         for (int i = 0; !st && i < rep.ncones; ++i) {
             osdm_spline_singular_point *c = &s->cones[s->ncones++];
             c->vertex = rep.cone_vertex[i];
@@ -222,9 +373,16 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
         }
     }
     osdm_cone_report_free(&rep);
-    if (st) return st;
+    if (st) {
+        osdm_atlas_free(&ca);
+        return st;
+    }
     if (have_holo) {
-        st = osdm_atlas_merge_components(&s->at, &ca, m, err);
+        if (rm && (st = grow_atlas(&s->at, rm->nf, rm->nv, err))) {
+            osdm_atlas_free(&ca);
+            return st;
+        }
+        st = osdm_atlas_merge_components(&s->at, &ca, rm ? rm : m0, err);
         osdm_atlas_free(&ca);
     } else {
         s->at = ca;
@@ -237,7 +395,7 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
  * loop of the domain (for the phantom strip); the atlas grows zero vertex data for them. */
 static osdm_status cut_stars(osdm_spline *s, osdm_error *err)
 {
-    const osdm_mesh *m = s->m;
+    const osdm_mesh *m = s->base;
     int ncopy = 0;
     for (int i = 0; i < s->npoles; ++i) {
         const int v = s->pole_vertex[i];
@@ -298,48 +456,93 @@ done:
     return st;
 }
 
-/* Control-point stencils over the domain mesh's vertices made stencils over the input's:
- * each phantom vertex replaced by its own stencil (phantom.h), a copy of a cut star
- * (cut_stars) by its input vertex, equal indices merged. */
-static osdm_status compose_phantom_stencils(osdm_controlnet *cn, const osdm_phantom *ph, int nv_input,
-                                            const int *copy_of, osdm_error *err)
+/* A domain vertex as a combination of input vertices (idx, w, at most cap; equal indices
+ * merged): input vertices are themselves, refined ones their refinement stencil, copies of
+ * a cut star their base vertex, phantoms their stencil over the cut mesh. Returns the
+ * count, -1 if cap is too small. */
+static int vertex_stencil(const osdm_spline *s, int v, int *idx, double *w, int cap)
 {
-    const int n = cn->stencil_offset[cn->ncp], nin = ph->nv_in;
-    size_t cap = 0;
-    for (int k = 0; k < n; ++k) {
-        int v = cn->stencil_index[k];
-        cap += v < nin ? 1 : (size_t)(ph->st_off[v - nin + 1] - ph->st_off[v - nin]);
+    const int nbase = s->base->nv, ncut = s->cut ? s->cut->nv : nbase;
+    if (v < s->m->nv) {
+        idx[0] = v;
+        w[0] = 1;
+        return 1;
     }
-    int *off = malloc(sizeof(int) * (size_t)(cn->ncp + 1)), *idx = malloc(sizeof(int) * (cap + 1));
-    double *w = malloc(sizeof(double) * (cap + 1));
-    if (!off || !idx || !w) {
-        free(off);
-        free(idx);
-        free(w);
-        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    if (v < nbase) return osdm_refinement_vertex_stencil(&s->ref, v, idx, w, cap);
+    if (v < ncut) return vertex_stencil(s, s->copy_of[v - nbase], idx, w, cap);
+    int n = 0;
+    const int i = v - ncut;
+    for (int k = s->ph.st_off[i]; k < s->ph.st_off[i + 1]; ++k) {
+        int si[64];
+        double sw[64];
+        const int ns = vertex_stencil(s, s->ph.st_idx[k], si, sw, 64);
+        if (ns < 0) return -1;
+        for (int j = 0; j < ns; ++j) {
+            int q = 0;
+            while (q < n && idx[q] != si[j]) ++q;
+            if (q == n) {
+                if (n == cap) return -1;
+                idx[n] = si[j];
+                w[n++] = 0;
+            }
+            w[q] += s->ph.st_w[k] * sw[j];
+        }
     }
-    int len = 0;
-    off[0] = 0;
-    for (int i = 0; i < cn->ncp; ++i) {
+    return n;
+}
+
+/* Control-point stencils over the domain mesh's vertices made stencils over the input's
+ * (vertex_stencil), equal indices merged. */
+static osdm_status compose_stencils(osdm_spline *s, osdm_error *err)
+{
+    osdm_controlnet *cn = &s->cn;
+    enum { CAP = 256 };
+    const int n = cn->stencil_offset[cn->ncp];
+    int *off = malloc(sizeof(int) * (size_t)(cn->ncp + 1)), cap = 2 * n + 16, len = 0;
+    int *idx = malloc(sizeof(int) * (size_t)cap);
+    double *w = malloc(sizeof(double) * (size_t)cap);
+    osdm_status st = OSDM_OK;
+    if (!off || !idx || !w) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    if (off) off[0] = 0;
+    for (int i = 0; i < cn->ncp && !st; ++i) {
         const int start = len;
-        for (int k = cn->stencil_offset[i]; k < cn->stencil_offset[i + 1]; ++k) {
-            const int v = cn->stencil_index[k];
-            const double wk = cn->stencil_weight[k];
-            const int j0 = v < nin ? 0 : ph->st_off[v - nin], j1 = v < nin ? 1 : ph->st_off[v - nin + 1];
-            for (int j = j0; j < j1; ++j) {
-                int b = v < nin ? v : ph->st_idx[j];
-                if (b >= nv_input) b = copy_of[b - nv_input];
-                const double wb = v < nin ? wk : wk * ph->st_w[j];
+        for (int k = cn->stencil_offset[i]; k < cn->stencil_offset[i + 1] && !st; ++k) {
+            int si[CAP];
+            double sw[CAP];
+            const int ns = vertex_stencil(s, cn->stencil_index[k], si, sw, CAP);
+            if (ns < 0) {
+                st = osdm_fail(err, OSDM_ERR_NUMERICAL, "control net: stencil of vertex %d too long",
+                               cn->stencil_index[k]);
+                break;
+            }
+            for (int j = 0; j < ns; ++j) {
                 int q = start;
-                while (q < len && idx[q] != b) ++q;
+                while (q < len && idx[q] != si[j]) ++q;
                 if (q == len) {
-                    idx[len] = b;
+                    if (len == cap) {
+                        cap *= 2;
+                        int *i2 = realloc(idx, sizeof(int) * (size_t)cap);
+                        if (i2) idx = i2;
+                        double *w2 = realloc(w, sizeof(double) * (size_t)cap);
+                        if (w2) w = w2;
+                        if (!i2 || !w2) {
+                            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                            break;
+                        }
+                    }
+                    idx[len] = si[j];
                     w[len++] = 0;
                 }
-                w[q] += wb;
+                w[q] += cn->stencil_weight[k] * sw[j];
             }
         }
         off[i + 1] = len;
+    }
+    if (st) {
+        free(off);
+        free(idx);
+        free(w);
+        return st;
     }
     free(cn->stencil_offset);
     free(cn->stencil_index);
@@ -349,6 +552,10 @@ static osdm_status compose_phantom_stencils(osdm_controlnet *cn, const osdm_phan
     cn->stencil_weight = w;
     return OSDM_OK;
 }
+
+/* Per input face with several children: the union of their control points, and where each
+ * child's land in it. */
+static osdm_status build_face_lists(osdm_spline *s, osdm_error *err);
 
 osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options *opt, osdm_spline **out,
                                osdm_error *err)
@@ -379,7 +586,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     s->knot_fraction = o.knot_fraction;
     s->chart_faces = o.chart_faces > 0 ? o.chart_faces : OSDM_PATCH_DEFAULT_CHART_FACES;
     s->atlas_kind = (int)o.atlas;
-    s->dm = mesh;
+    s->base = s->dm = mesh;
     osdm_status st;
     double t0 = now_s();
     if ((st = osdm_homology_compute(mesh, &s->hb, err))) goto fail;
@@ -403,6 +610,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
         if ((st = regularize(s, err))) goto fail;
     }
     if (use_cone && (st = add_cone_atlas(s, use_holo, err))) goto fail;
+    s->base = s->dm = s->rm ? s->rm : mesh;
     if (s->npoles > 0 && (st = cut_stars(s, err))) goto fail;
     if (s->cut) s->dm = s->cut;
     if ((st = osdm_phantom_extend(s->dm, &s->at, &s->ph, err))) goto fail;
@@ -417,12 +625,13 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
         goto fail;
     double t4 = now_s();
     if ((st = osdm_controlnet_create(s->dm, &s->at, &s->kn, &s->cn, err))) goto fail;
-    if (s->ph.dm && (st = compose_phantom_stencils(&s->cn, &s->ph, mesh->nv, s->copy_of, err))) goto fail;
+    if (s->dm->nv > mesh->nv && (st = compose_stencils(s, err))) goto fail;
     double t5 = now_s();
     osdm_patch_options po = {o.chart_faces, o.threads};
     if ((st = osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
-    if ((st = osdm_poles_create(mesh, s->dm, &s->at, &s->pt, s->pole_vertex, s->npoles, &s->poles, NULL, err)))
+    if ((st = osdm_poles_create(s->base, s->dm, &s->at, &s->pt, s->pole_vertex, s->npoles, &s->poles, NULL, err)))
         goto fail;
+    if (s->rm && ((st = osdm_facemap_create(&s->ref, &s->fm, err)) || (st = build_face_lists(s, err)))) goto fail;
     double t6 = now_s();
 
     if ((st = finish_figures(s, err))) goto fail;
@@ -444,11 +653,130 @@ int osdm_spline_degree(const osdm_spline *s) { return s->degree; }
 int osdm_spline_num_faces(const osdm_spline *s) { return s->m->nf; }
 int osdm_spline_num_base_vertices(const osdm_spline *s) { return s->m->nv; }
 int osdm_spline_num_control_points(const osdm_spline *s) { return s->cn.ncp; }
-int osdm_spline_num_patches(const osdm_spline *s) { return s->pt.npatches; }
+int osdm_spline_num_patches(const osdm_spline *s) { return s->info.patches; }
+
+/* ---- the face layer (spline_face.h): domain faces first, then input faces */
+
+static int dom_evaluable(const osdm_spline *s, int d)
+{
+    return s->pt.patch_of_face[d] >= 0 || osdm_poles_has(&s->poles, d);
+}
+
+static int dom_vertices(const osdm_spline *s, int d, const int **cvs)
+{
+    if (osdm_poles_has(&s->poles, d)) {
+        if (cvs) *cvs = s->poles.cv + s->poles.cv_off[d];
+        return s->poles.ncv[d];
+    }
+    const int p = s->pt.patch_of_face[d];
+    if (p < 0) {
+        if (cvs) *cvs = NULL;
+        return 0;
+    }
+    if (cvs) *cvs = s->pt.cv + s->pt.patch[p].cv_off;
+    return s->pt.patch[p].ncv;
+}
+
+static int dom_is_fill(const osdm_spline *s, int d)
+{
+    return osdm_poles_has(&s->poles, d) || s->pt.patch[s->pt.patch_of_face[d]].fillp >= 0;
+}
+
+static osdm_status dom_basis(const osdm_spline *s, int d, double u, double v, int nderiv, double *w,
+                             osdm_patch_ws *ws, osdm_error *err)
+{
+    if (osdm_poles_has(&s->poles, d)) return osdm_poles_eval_basis(&s->poles, &s->pt, d, u, v, nderiv, w, ws, err);
+    return osdm_patch_eval_basis(&s->pt, s->pt.patch_of_face[d], u, v, nderiv, 0, w, NULL, ws, err);
+}
+
+static int dom_in_disk(const osdm_spline *s, int d, double u, double v)
+{
+    if (osdm_poles_has(&s->poles, d)) return osdm_poles_in_disk(&s->poles, d, u, v);
+    const int p = s->pt.patch_of_face[d];
+    if (p < 0 || s->pt.patch[p].fillp < 0) return 0;
+    const osdm_patch *P = &s->pt.patch[p];
+    const osdm_fill_patch *FP = &s->pt.fillpatch[P->fillp];
+    const double l0 = 1 - u - v;
+    const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+    return hypot(x[0] - FP->g.z[0], x[1] - FP->g.z[1]) < FP->g.r2;
+}
+
+static osdm_status build_face_lists(osdm_spline *s, osdm_error *err)
+{
+    const osdm_facemap *fm = &s->fm;
+    const int nf = s->m->nf, nk = fm->off[nf];
+    size_t total = 0;
+    for (int k = 0; k < nk; ++k) total += (size_t)dom_vertices(s, fm->child[k], NULL);
+    s->fcv_off = malloc(sizeof(int) * (size_t)(nf + 1));
+    s->fcv_n = calloc((size_t)nf + 1, sizeof(int));
+    s->fcv = malloc(sizeof(int) * (total + 1));
+    s->fpos_off = malloc(sizeof(int) * (size_t)(nk + 1));
+    s->fpos = malloc(sizeof(int) * (total + 1));
+    if (!s->fcv_off || !s->fcv_n || !s->fcv || !s->fpos_off || !s->fpos)
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    int off = 0, poff = 0;
+    for (int f = 0; f < nf; ++f) {
+        s->fcv_off[f] = off;
+        for (int k = fm->off[f]; k < fm->off[f + 1]; ++k) {
+            const int *cv;
+            const int n = dom_vertices(s, fm->child[k], &cv);
+            s->fpos_off[k] = poff;
+            for (int i = 0; i < n; ++i) {
+                int j = s->fcv_off[f];
+                while (j < off && s->fcv[j] != cv[i]) ++j;
+                if (j == off) s->fcv[off++] = cv[i];
+                s->fpos[poff++] = j - s->fcv_off[f];
+            }
+        }
+        s->fcv_n[f] = off - s->fcv_off[f];
+        if (s->fcv_n[f] > s->fmax_cv) s->fmax_cv = s->fcv_n[f];
+    }
+    s->fcv_off[nf] = off;
+    s->fpos_off[nk] = poff;
+    return OSDM_OK;
+}
+
+int osdm_spline_face_direct(const osdm_spline *s, int f)
+{
+    return osdm_facemap_direct(&s->fm, f) && !osdm_poles_has(&s->poles, f) && s->pt.patch_of_face[f] >= 0;
+}
 
 int osdm_spline_face_evaluable(const osdm_spline *s, int face)
 {
-    return face >= 0 && face < s->m->nf && (s->pt.patch_of_face[face] >= 0 || osdm_poles_has(&s->poles, face));
+    if (face < 0 || face >= s->m->nf) return 0;
+    if (osdm_facemap_direct(&s->fm, face)) return dom_evaluable(s, face);
+    for (int k = s->fm.off[face]; k < s->fm.off[face + 1]; ++k)
+        if (!dom_evaluable(s, s->fm.child[k])) return 0;
+    return 1;
+}
+
+osdm_status osdm_spline_face_basis(const osdm_spline *s, int f, double u, double v, int nderiv, double *w,
+                                   osdm_patch_ws *ws, osdm_error *err)
+{
+    if (osdm_facemap_direct(&s->fm, f)) return dom_basis(s, f, u, v, nderiv, w, ws, err);
+    double u2, v2, J[4];
+    const int k = osdm_facemap_locate(&s->fm, f, u, v, &u2, &v2, J), d = s->fm.child[k];
+    const int n = dom_vertices(s, d, NULL), ncv = s->fcv_n[f];
+    double *cw = malloc(sizeof(double) * 6 * (size_t)(n + 1));
+    if (!cw) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    osdm_status st = dom_basis(s, d, u2, v2, nderiv, cw, ws, err);
+    if (!st) {
+        osdm_facemap_apply_jacobian(J, nderiv, cw, (size_t)n, n);
+        memset(w, 0, sizeof(double) * 6 * (size_t)ncv);
+        const int *pos = s->fpos + s->fpos_off[k];
+        for (int r = 0; r < 6; ++r)
+            for (int i = 0; i < n; ++i) w[r * ncv + pos[i]] = cw[r * n + i];
+    }
+    free(cw);
+    return st;
+}
+
+int osdm_spline_face_in_disk(const osdm_spline *s, int f, double u, double v)
+{
+    if (osdm_facemap_direct(&s->fm, f)) return dom_in_disk(s, f, u, v);
+    double u2, v2, J[4];
+    const int k = osdm_facemap_locate(&s->fm, f, u, v, &u2, &v2, J);
+    return dom_in_disk(s, s->fm.child[k], u2, v2);
 }
 
 void osdm_spline_control_stencils(const osdm_spline *s, const int **offsets, const int **indices,
@@ -480,8 +808,10 @@ osdm_status osdm_spline_control_values(const osdm_spline *s, const double *base,
 int osdm_spline_patch_type(const osdm_spline *s, int face)
 {
     if (!osdm_spline_face_evaluable(s, face)) return -1;
-    if (osdm_poles_has(&s->poles, face)) return OSDM_PATCH_FILL;
-    return s->pt.patch[s->pt.patch_of_face[face]].fillp >= 0 ? OSDM_PATCH_FILL : OSDM_PATCH_SPLINE;
+    if (osdm_facemap_direct(&s->fm, face)) return dom_is_fill(s, face) ? OSDM_PATCH_FILL : OSDM_PATCH_SPLINE;
+    for (int k = s->fm.off[face]; k < s->fm.off[face + 1]; ++k)
+        if (dom_is_fill(s, s->fm.child[k])) return OSDM_PATCH_FILL;
+    return OSDM_PATCH_SPLINE;
 }
 
 int osdm_spline_patch_vertices(const osdm_spline *s, int face, const int **cvs)
@@ -490,23 +820,20 @@ int osdm_spline_patch_vertices(const osdm_spline *s, int face, const int **cvs)
         if (cvs) *cvs = NULL;
         return 0;
     }
-    if (osdm_poles_has(&s->poles, face)) {
-        if (cvs) *cvs = s->poles.cv + s->poles.cv_off[face];
-        return s->poles.ncv[face];
-    }
-    const osdm_patch *P = &s->pt.patch[s->pt.patch_of_face[face]];
-    if (cvs) *cvs = s->pt.cv + P->cv_off;
-    return P->ncv;
+    if (osdm_facemap_direct(&s->fm, face)) return dom_vertices(s, face, cvs);
+    if (cvs) *cvs = s->fcv + s->fcv_off[face];
+    return s->fcv_n[face];
 }
 
 int osdm_spline_max_patch_size(const osdm_spline *s)
 {
-    return s->pt.max_cv > s->poles.max_cv ? s->pt.max_cv : s->poles.max_cv;
+    int m = s->pt.max_cv > s->poles.max_cv ? s->pt.max_cv : s->poles.max_cv;
+    return m > s->fmax_cv ? m : s->fmax_cv;
 }
 
 int osdm_spline_fast_path(const osdm_spline *s, int face, double u, double v)
 {
-    if (!osdm_spline_face_evaluable(s, face) || osdm_poles_has(&s->poles, face)) return 0;
+    if (!osdm_spline_face_evaluable(s, face) || !osdm_spline_face_direct(s, face)) return 0;
     int p = s->pt.patch_of_face[face];
     return s->pt.patch[p].bez_off >= 0 && osdm_patch_in_core(&s->pt, p, u, v);
 }
@@ -545,30 +872,27 @@ osdm_status osdm_spline_evaluate_basis(const osdm_spline *s, int face, double u,
     if (!isfinite(u) || !isfinite(v))
         return osdm_fail(err, OSDM_ERR_NONFINITE, "evaluate basis: (u, v) of face %d is not finite", face);
     if (ws && ws->s != s) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "evaluate basis: workspace of another spline");
-    int p = s->pt.patch_of_face[face];
-    const int pole = osdm_poles_has(&s->poles, face);
-    if (p < 0 && !pole)
+    if (!osdm_spline_face_evaluable(s, face)) {
+        const int d = osdm_facemap_direct(&s->fm, face) ? face : s->fm.child[s->fm.off[face]];
         return osdm_fail(err, OSDM_ERR_NOT_EVALUABLE, "face %d is not evaluable: %s", face,
-                         osdm_patch_reason_text(s->pt.reason[face]));
+                         osdm_patch_reason_text(s->pt.reason[d]));
+    }
     int nderiv = (wDuu || wDuv || wDvv) ? 2 : ((wDu || wDv) ? 1 : 0);
     const int ncv = osdm_spline_patch_vertices(s, face, NULL);
     double *dst[6] = {wP, wDu, wDv, wDuu, wDuv, wDvv};
     if (ws) {
-        osdm_status st = pole ? osdm_poles_eval_basis(&s->poles, &s->pt, face, u, v, nderiv, ws->w, ws->pw, err)
-                              : osdm_patch_eval_basis(&s->pt, p, u, v, nderiv, 0, ws->w, NULL, ws->pw, err);
+        osdm_status st = osdm_spline_face_basis(s, face, u, v, nderiv, ws->w, ws->pw, err);
         if (!st)
             for (int d = 0; d < 6; ++d)
                 if (dst[d]) memcpy(dst[d], ws->w + (size_t)d * ncv, sizeof(double) * (size_t)ncv);
         return st;
     }
     /* no workspace given: one from the spline's pool, weights through a buffer of our own */
-    double *w = malloc(sizeof(double) * 6 * (size_t)ncv);
+    double *w = malloc(sizeof(double) * 6 * (size_t)(osdm_spline_max_patch_size(s) + 1));
     if (!w) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     int slot;
     osdm_patch_ws *pw = osdm_spline_acquire_ws(s, &slot, err);
-    osdm_status st = !pw  ? OSDM_ERR_OUT_OF_MEMORY
-                     : pole ? osdm_poles_eval_basis(&s->poles, &s->pt, face, u, v, nderiv, w, pw, err)
-                            : osdm_patch_eval_basis(&s->pt, p, u, v, nderiv, 0, w, NULL, pw, err);
+    osdm_status st = pw ? osdm_spline_face_basis(s, face, u, v, nderiv, w, pw, err) : OSDM_ERR_OUT_OF_MEMORY;
     if (pw) osdm_spline_release_ws(s, slot, pw);
     if (!st)
         for (int d = 0; d < 6; ++d)
@@ -639,7 +963,7 @@ osdm_status osdm_spline_assemble(osdm_spline_parts *p, int threads, osdm_spline 
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     }
     for (int i = 0; i < SPLINE_POOL; ++i) atomic_flag_clear(&s->busy[i]);
-    s->m = s->dm = p->mesh;
+    s->m = s->base = s->dm = p->mesh;
     s->owned_mesh = p->owns_mesh ? p->mesh : NULL;
     s->degree = p->degree;
     s->knot_fraction = p->knot_fraction;

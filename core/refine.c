@@ -1,0 +1,270 @@
+/* refine.c: edge-midpoint refinement of the domain, the refined vertices'
+ * stencils, and the input-face -> child map with point location (refine.h). */
+#include "refine.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+
+void osdm_refinement_free(osdm_refinement *r)
+{
+    if (!r) return;
+    free(r->tri);
+    free(r->pos);
+    free(r->parent);
+    free(r->bary);
+    free(r->vedge);
+    memset(r, 0, sizeof *r);
+}
+
+osdm_status osdm_refinement_init(const osdm_mesh *m, osdm_refinement *r, osdm_error *err)
+{
+    memset(r, 0, sizeof *r);
+    r->nv_in = r->nv = m->nv;
+    r->nf_in = r->nf = m->nf;
+    r->cap_v = m->nv + 16;
+    r->cap_f = m->nf + 32;
+    r->tri = malloc(sizeof(int) * 3 * (size_t)r->cap_f);
+    r->pos = m->pos ? malloc(sizeof(double) * 3 * (size_t)r->cap_v) : NULL;
+    r->parent = malloc(sizeof(int) * (size_t)r->cap_f);
+    r->bary = malloc(sizeof(double) * 9 * (size_t)r->cap_f);
+    r->vedge = malloc(sizeof(int) * 2 * (size_t)(r->cap_v - r->nv_in));
+    if (!r->tri || (m->pos && !r->pos) || !r->parent || !r->bary || !r->vedge) {
+        osdm_refinement_free(r);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    memcpy(r->tri, m->tri, sizeof(int) * 3 * (size_t)m->nf);
+    if (m->pos) memcpy(r->pos, m->pos, sizeof(double) * 3 * (size_t)m->nv);
+    for (int t = 0; t < m->nf; ++t) {
+        r->parent[t] = t;
+        for (int k = 0; k < 9; ++k) r->bary[9 * t + k] = (k % 4 == 0); /* identity rows */
+    }
+    return OSDM_OK;
+}
+
+static int grow(osdm_refinement *r)
+{
+    if (r->nv == r->cap_v) {
+        int cv = 2 * r->cap_v;
+        if (r->pos) {
+            double *p = realloc(r->pos, sizeof(double) * 3 * (size_t)cv);
+            if (!p) return -1;
+            r->pos = p;
+        }
+        int *e = realloc(r->vedge, sizeof(int) * 2 * (size_t)(cv - r->nv_in));
+        if (!e) return -1;
+        r->vedge = e;
+        r->cap_v = cv;
+    }
+    if (r->nf + 2 > r->cap_f) {
+        int cf = 2 * r->cap_f + 2;
+        int *t = realloc(r->tri, sizeof(int) * 3 * (size_t)cf);
+        if (t) r->tri = t;
+        int *p = realloc(r->parent, sizeof(int) * (size_t)cf);
+        if (p) r->parent = p;
+        double *b = realloc(r->bary, sizeof(double) * 9 * (size_t)cf);
+        if (b) r->bary = b;
+        if (!t || !p || !b) return -1;
+        r->cap_f = cf;
+    }
+    return 0;
+}
+
+int osdm_refinement_split(osdm_refinement *r, int a, int b, osdm_error *err)
+{
+    int fa = -1, ka = -1, fb = -1, kb = -1; /* faces with a -> b and b -> a, corner of the edge's origin */
+    for (int t = 0; t < r->nf; ++t)
+        for (int k = 0; k < 3; ++k) {
+            const int x = r->tri[3 * t + k], y = r->tri[3 * t + (k + 1) % 3];
+            if (x == a && y == b) fa = t, ka = k;
+            if (x == b && y == a) fb = t, kb = k;
+        }
+    if (fa < 0 && fb < 0) return -1;
+    if (grow(r)) {
+        osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        return -2;
+    }
+    const int mv = r->nv++;
+    r->vedge[2 * (mv - r->nv_in)] = a;
+    r->vedge[2 * (mv - r->nv_in) + 1] = b;
+    if (r->pos)
+        for (int c = 0; c < 3; ++c) r->pos[3 * mv + c] = 0.5 * (r->pos[3 * a + c] + r->pos[3 * b + c]);
+    const int fs[2] = {fa, fb}, ks[2] = {ka, kb};
+    for (int i = 0; i < 2; ++i) {
+        const int t = fs[i], k = ks[i];
+        if (t < 0) continue;
+        /* face (x, y, z) with x -> y the split edge: (x, m, z) keeps t, (m, y, z) is new */
+        const int kx = k, ky = (k + 1) % 3, kz = (k + 2) % 3, n = r->nf++;
+        const int x = r->tri[3 * t + kx], y = r->tri[3 * t + ky], z = r->tri[3 * t + kz];
+        double bx[3], by[3], bz[3], bm[3];
+        memcpy(bx, r->bary + 9 * t + 3 * kx, sizeof bx);
+        memcpy(by, r->bary + 9 * t + 3 * ky, sizeof by);
+        memcpy(bz, r->bary + 9 * t + 3 * kz, sizeof bz);
+        for (int c = 0; c < 3; ++c) bm[c] = 0.5 * (bx[c] + by[c]);
+        r->tri[3 * t] = x;
+        r->tri[3 * t + 1] = mv;
+        r->tri[3 * t + 2] = z;
+        memcpy(r->bary + 9 * t, bx, sizeof bx);
+        memcpy(r->bary + 9 * t + 3, bm, sizeof bm);
+        memcpy(r->bary + 9 * t + 6, bz, sizeof bz);
+        r->tri[3 * n] = mv;
+        r->tri[3 * n + 1] = y;
+        r->tri[3 * n + 2] = z;
+        r->parent[n] = r->parent[t];
+        memcpy(r->bary + 9 * n, bm, sizeof bm);
+        memcpy(r->bary + 9 * n + 3, by, sizeof by);
+        memcpy(r->bary + 9 * n + 6, bz, sizeof bz);
+    }
+    return mv;
+}
+
+osdm_status osdm_refinement_mesh(const osdm_refinement *r, osdm_mesh **out, osdm_error *err)
+{
+    osdm_mesh_desc d = {r->nv, r->pos, r->nf, NULL, r->tri};
+    osdm_status st = osdm_mesh_create(&d, out, err);
+    if (st) return st;
+    if ((*out)->nreoriented || memcmp((*out)->tri, r->tri, sizeof(int) * 3 * (size_t)r->nf)) {
+        osdm_mesh_destroy(*out);
+        *out = NULL;
+        return osdm_fail(err, OSDM_ERR_NUMERICAL, "refinement: the refined mesh does not keep its triangles");
+    }
+    return OSDM_OK;
+}
+
+int osdm_refinement_vertex_stencil(const osdm_refinement *r, int v, int *idx, double *w, int cap)
+{
+    enum { DEPTH = 64 };
+    int sv[DEPTH], top = 0, n = 0;
+    double sw[DEPTH];
+    sv[top] = v;
+    sw[top++] = 1;
+    while (top > 0) { /* refined vertices expand into the two ends of their edge */
+        const int x = sv[--top];
+        const double wx = sw[top];
+        if (x >= r->nv_in) {
+            if (top + 2 > DEPTH) return -1;
+            for (int e = 0; e < 2; ++e) {
+                sv[top] = r->vedge[2 * (x - r->nv_in) + e];
+                sw[top++] = 0.5 * wx;
+            }
+            continue;
+        }
+        int j = 0;
+        while (j < n && idx[j] != x) ++j;
+        if (j == n) {
+            if (n == cap) return -1;
+            idx[n] = x;
+            w[n++] = 0;
+        }
+        w[j] += wx;
+    }
+    return n;
+}
+
+/* Inverse of the 3 x 3 matrix B (rows: the child's corners over the parent's barycentrics). */
+static int invert3(const double *B, double *inv)
+{
+    const double a = B[0], b = B[1], c = B[2], d = B[3], e = B[4], f = B[5], g = B[6], h = B[7], i = B[8];
+    const double A = e * i - f * h, Bc = -(d * i - f * g), C = d * h - e * g;
+    const double det = a * A + b * Bc + c * C;
+    if (!(fabs(det) > 1e-300)) return -1;
+    inv[0] = A / det;
+    inv[1] = -(b * i - c * h) / det;
+    inv[2] = (b * f - c * e) / det;
+    inv[3] = Bc / det;
+    inv[4] = (a * i - c * g) / det;
+    inv[5] = -(a * f - c * d) / det;
+    inv[6] = C / det;
+    inv[7] = -(a * h - b * g) / det;
+    inv[8] = (a * e - b * d) / det;
+    return 0;
+}
+
+void osdm_facemap_free(osdm_facemap *fm)
+{
+    if (!fm) return;
+    free(fm->off);
+    free(fm->child);
+    free(fm->inv);
+    memset(fm, 0, sizeof *fm);
+}
+
+osdm_status osdm_facemap_create(const osdm_refinement *r, osdm_facemap *out, osdm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    out->nf_in = r->nf_in;
+    out->off = calloc((size_t)r->nf_in + 1, sizeof(int));
+    out->child = malloc(sizeof(int) * (size_t)r->nf);
+    out->inv = malloc(sizeof(double) * 9 * (size_t)r->nf);
+    if (!out->off || !out->child || !out->inv) {
+        osdm_facemap_free(out);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    for (int t = 0; t < r->nf; ++t) out->off[r->parent[t] + 1]++;
+    for (int f = 0; f < r->nf_in; ++f) out->off[f + 1] += out->off[f];
+    int *fill = malloc(sizeof(int) * (size_t)r->nf_in + 1);
+    if (!fill) {
+        osdm_facemap_free(out);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    memcpy(fill, out->off, sizeof(int) * (size_t)r->nf_in);
+    for (int t = 0; t < r->nf; ++t) { /* children in id order: the input face's own id first */
+        const int k = fill[r->parent[t]]++;
+        out->child[k] = t;
+        if (invert3(r->bary + 9 * t, out->inv + 9 * k)) {
+            free(fill);
+            osdm_facemap_free(out);
+            return osdm_fail(err, OSDM_ERR_NUMERICAL, "refinement: degenerate child face %d", t);
+        }
+    }
+    free(fill);
+    return OSDM_OK;
+}
+
+int osdm_facemap_locate(const osdm_facemap *fm, int f, double u, double v, double *u2, double *v2, double J[4])
+{
+    const double lam[3] = {1 - u - v, u, v};
+    int best = fm->off[f];
+    double best_min = -INFINITY, mu_best[3] = {lam[0], lam[1], lam[2]};
+    for (int k = fm->off[f]; k < fm->off[f + 1]; ++k) {
+        const double *M = fm->inv + 9 * k;
+        double mu[3];
+        for (int c = 0; c < 3; ++c) mu[c] = lam[0] * M[c] + lam[1] * M[3 + c] + lam[2] * M[6 + c];
+        const double mn = fmin(mu[0], fmin(mu[1], mu[2]));
+        if (mn > best_min) {
+            best_min = mn;
+            best = k;
+            memcpy(mu_best, mu, sizeof mu);
+        }
+    }
+    const double *M = fm->inv + 9 * best;
+    *u2 = mu_best[1];
+    *v2 = mu_best[2];
+    /* d mu / du = (-1, 1, 0) M, d mu / dv = (-1, 0, 1) M */
+    J[0] = M[4] - M[1];
+    J[1] = M[7] - M[1];
+    J[2] = M[5] - M[2];
+    J[3] = M[8] - M[2];
+    return best;
+}
+
+void osdm_facemap_apply_jacobian(const double J[4], int nderiv, double *rows, size_t stride, int count)
+{
+    const double a = J[0], b = J[1], c = J[2], d = J[3];
+    for (int i = 0; i < count; ++i) {
+        double *p = rows + i;
+        if (nderiv >= 1) {
+            const double pu = p[stride], pv = p[2 * stride];
+            p[stride] = a * pu + c * pv;
+            p[2 * stride] = b * pu + d * pv;
+        }
+        if (nderiv >= 2) {
+            const double uu = p[3 * stride], uv = p[4 * stride], vv = p[5 * stride];
+            p[3 * stride] = a * a * uu + 2 * a * c * uv + c * c * vv;
+            p[4 * stride] = a * b * uu + (a * d + b * c) * uv + c * d * vv;
+            p[5 * stride] = b * b * uu + 2 * b * d * uv + d * d * vv;
+        }
+    }
+}

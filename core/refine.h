@@ -1,0 +1,82 @@
+/* refine.h (internal): local refinement of the spline's domain and the map from
+ * the input's faces to the refined ones (issue 8).
+ *
+ * The domain can be refined by splitting edges at their midpoints (the 3-D
+ * midpoint: the polyhedral metric does not change): the two faces of edge
+ * a -> b, (a, b, c) and (b, a, d), become (a, m, c) + (m, b, c) and
+ * (b, m, d) + (m, a, d); the first child keeps the face's id, the second is
+ * appended, and the new vertex m gets the next vertex id. So input ids stay
+ * valid: input vertex v is refined vertex v, and every refined face remembers
+ * its input face (parent) and its corners' barycentric coordinates there.
+ * Uses: a flat metric whose triangle inequality fails on a few faces (split
+ * their longest edges and solve again), a boundary vertex whose angle leaves
+ * no room for the phantom strip (split its boundary edges).
+ *
+ * A refined vertex's value is the mean of the two ends of the edge it halves
+ * (recursively: a fixed stencil over input vertices), so data linear over an
+ * input face stays linear over its children.
+ *
+ * Evaluation of input face f at (u, v): the child whose barycentric coordinates
+ * of the point are all >= its smallest (the one containing it), the point's
+ * (u', v') in the child, and the child's derivatives mapped back through the
+ * constant Jacobian of (u', v') -> (u, v). */
+#ifndef OSDM_INTERNAL_REFINE_H
+#define OSDM_INTERNAL_REFINE_H
+
+#include <stddef.h>
+
+#include "mesh.h"
+
+typedef struct osdm_refinement {
+    int nv_in, nf_in;
+    int nv, nf, cap_v, cap_f;
+    int *tri;               /* 3 nf */
+    double *pos;            /* 3 nv, NULL without positions */
+    int *parent;            /* nf: input face */
+    double *bary;           /* 9 nf: corner k's barycentric coordinates in the parent at [9 t + 3 k] */
+    int *vedge;             /* 2 (nv - nv_in): the ends of the edge each new vertex halves */
+} osdm_refinement;
+
+/* The identity refinement of m (no split yet). */
+osdm_status osdm_refinement_init(const osdm_mesh *m, osdm_refinement *r, osdm_error *err);
+void osdm_refinement_free(osdm_refinement *r);
+
+/* Splits the edge between refined vertices a and b (interior or boundary) at its
+ * midpoint; returns the new vertex, -1 if a and b share no face (no longer an edge:
+ * err untouched), -2 out of memory (err filled). */
+int osdm_refinement_split(osdm_refinement *r, int a, int b, osdm_error *err);
+
+/* The refined mesh (osdm_mesh_create on the arrays; ids as above). */
+osdm_status osdm_refinement_mesh(const osdm_refinement *r, osdm_mesh **out, osdm_error *err);
+
+/* The stencil of refined vertex v over input vertices (idx, w: at most cap entries, equal
+ * indices merged); returns the count, or -1 if cap is too small. */
+int osdm_refinement_vertex_stencil(const osdm_refinement *r, int v, int *idx, double *w, int cap);
+
+/* Input face -> children, with the inverse barycentric matrices for locating points. */
+typedef struct osdm_facemap {
+    int nf_in;
+    int *off;               /* nf_in + 1 */
+    int *child;             /* refined faces of each input face */
+    double *inv;            /* 9 per child: mu = lambda * inv (row vector lambda over the parent's corners) */
+} osdm_facemap;
+
+osdm_status osdm_facemap_create(const osdm_refinement *r, osdm_facemap *out, osdm_error *err);
+void osdm_facemap_free(osdm_facemap *fm);
+
+/* 1 if input face f is its own only child (nothing to map). */
+static inline int osdm_facemap_direct(const osdm_facemap *fm, int f)
+{
+    return !fm->off || (fm->off[f + 1] - fm->off[f] == 1 && fm->child[fm->off[f]] == f);
+}
+
+/* The child of input face f holding (u, v): returns its index k in [off[f], off[f+1]) and
+ * writes the child's (u', v') and the Jacobian J = d(u', v') / d(u, v) (row-major
+ * {du'/du, du'/dv, dv'/du, dv'/dv}). */
+int osdm_facemap_locate(const osdm_facemap *fm, int f, double u, double v, double *u2, double *v2, double J[4]);
+
+/* Maps derivative rows (P, Du', Dv', Du'u', Du'v', Dv'v', each `stride` apart, `count`
+ * values per row) of a child to the parent's (u, v) through J, in place. */
+void osdm_facemap_apply_jacobian(const double J[4], int nderiv, double *rows, size_t stride, int count);
+
+#endif
