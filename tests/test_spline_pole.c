@@ -1,10 +1,10 @@
 /* test_spline_pole.c: closed genus-0 surfaces (issue 8): one singular point, the
- * pole (order -2, cone angle -2 pi), its star filled (core/pole.h). On spot.obj
+ * pole (order -2, cone angle -2 pi), its star filled (core/pole.h). On spot.obj,
  * bunny.off and decimated-knight.off: every face evaluable with partition of unity
  * (fill included), derivatives against central differences on the fill's faces,
  * continuity across every edge of the fill's faces (the rim figures of the
  * singular-region issue), the curvature there against the whole surface's, and
- * the singular area, on spot.obj, bunny.off and decimated-knight.off. */
+ * the singular area. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
