@@ -1,18 +1,24 @@
 /* patch.c: the patch table: evaluability, charts (shared developments compiled
- * into DMS domains), per-face patches with their control points, the exact
- * core Bezier stencils, and the evaluation of one point (see patch.h). */
+ * into DMS domains, at once or, for a saved spline, on first use), per-face patches
+ * with their control points, the exact core Bezier stencils, the singular-region
+ * fills, and the evaluation of one point (see patch.h). */
 #include "patch.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#ifndef __STDC_NO_THREADS__
+#include <threads.h>
+#endif
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 #include "error.h"
+#include "simplex.h"
 
 #define PT_MAXC OSDM_PATCH_MAX_COEF
 #define PT_MAXK (OSDM_DMS_MAX_DEGREE + 1)
@@ -431,6 +437,158 @@ static int push_layout(chart_layout **layouts, int *n, int *cap, chart_layout *L
     return 0;
 }
 
+/* ------------------------------------------------------------------ lazy charts */
+
+/* A saved spline's chart until an evaluation needs its domain: the development it is
+ * compiled from (freed once compiled) and a lock so that one thread compiles it. */
+struct osdm_chart_lazy {
+    atomic_int ready;       /* 1 once dom is set (store release, load acquire) */
+#ifndef __STDC_NO_THREADS__
+    mtx_t lock;
+#else
+    atomic_flag lock;       /* a spin lock where C11 threads are missing */
+#endif
+    osdm_dms_domain *dom;   /* written under the lock */
+    int degree, nverts, nfaces;
+    int *tri;
+    double *verts, *knots;
+};
+
+static int lazy_lock_init(osdm_chart_lazy *z)
+{
+#ifndef __STDC_NO_THREADS__
+    return mtx_init(&z->lock, mtx_plain) == thrd_success ? 0 : -1;
+#else
+    atomic_flag_clear(&z->lock);
+    return 0;
+#endif
+}
+
+static void lazy_lock(osdm_chart_lazy *z)
+{
+#ifndef __STDC_NO_THREADS__
+    mtx_lock(&z->lock);
+#else
+    while (atomic_flag_test_and_set_explicit(&z->lock, memory_order_acquire)) {
+    }
+#endif
+}
+
+static void lazy_unlock(osdm_chart_lazy *z)
+{
+#ifndef __STDC_NO_THREADS__
+    mtx_unlock(&z->lock);
+#else
+    atomic_flag_clear_explicit(&z->lock, memory_order_release);
+#endif
+}
+
+static void lazy_free(osdm_chart_lazy *z)
+{
+    if (!z) return;
+#ifndef __STDC_NO_THREADS__
+    mtx_destroy(&z->lock);
+#endif
+    osdm_dms_domain_destroy(z->dom);
+    free(z->tri);
+    free(z->verts);
+    free(z->knots);
+    free(z);
+}
+
+/* A lazy chart over layout L, taking its arrays (L->faces stays). NULL when out of memory. */
+static osdm_chart_lazy *lazy_create(chart_layout *L, int degree)
+{
+    osdm_chart_lazy *z = calloc(1, sizeof *z);
+    if (!z) return NULL;
+    if (lazy_lock_init(z)) {
+        free(z);
+        return NULL;
+    }
+    atomic_init(&z->ready, 0);
+    z->degree = degree;
+    z->nverts = L->nverts;
+    z->nfaces = L->nfaces;
+    z->tri = L->tri;
+    z->verts = L->verts;
+    z->knots = L->knots;
+    L->tri = NULL;
+    L->verts = L->knots = NULL;
+    return z;
+}
+
+/* What osdm_dms_domain_create would refuse in a development (dms.c's own checks: finite
+ * coordinates, faces of nonzero area), checked when a chart's compilation is put off so
+ * that the refusal comes at construction as for a compiled chart. */
+static osdm_status check_layout(const chart_layout *L, int n, int c, osdm_error *err)
+{
+    if (L->nverts < 3 || L->nfaces < 1)
+        return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "patch table: chart %d has %d vertices and %d faces", c,
+                         L->nverts, L->nfaces);
+    for (int i = 0; i < 2 * L->nverts; ++i)
+        if (!isfinite(L->verts[i]))
+            return osdm_fail(err, OSDM_ERR_NONFINITE, "patch table: chart %d: vertex %d is not finite", c, i / 2);
+    for (size_t i = 0; i < 2 * (size_t)n * (size_t)L->nverts; ++i)
+        if (!isfinite(L->knots[i]))
+            return osdm_fail(err, OSDM_ERR_NONFINITE, "patch table: chart %d: a knot of vertex %zu is not finite", c,
+                             i / 2 / (size_t)n);
+    for (int f = 0; f < L->nfaces; ++f) {
+        const int *q = L->tri + 3 * f;
+        if (q[0] == q[1] || q[1] == q[2] || q[0] == q[2] ||
+            osdm_orient2d_sign(L->verts + 2 * q[0], L->verts + 2 * q[1], L->verts + 2 * q[2]) == 0)
+            return osdm_fail(err, OSDM_ERR_DEGENERATE_FACE, "patch table: chart %d: face %d has zero area", c, f);
+    }
+    return OSDM_OK;
+}
+
+osdm_status osdm_patch_chart_domain(const osdm_patch_table *t, int c, const osdm_dms_domain **dom, osdm_error *err)
+{
+    const osdm_chart *ch = &t->chart[c];
+    osdm_chart_lazy *z = ch->lazy;
+    if (!z) {
+        *dom = ch->dom;
+        return OSDM_OK;
+    }
+    if (atomic_load_explicit(&z->ready, memory_order_acquire)) {
+        *dom = z->dom;
+        return OSDM_OK;
+    }
+    osdm_status st = OSDM_OK;
+    lazy_lock(z);
+    if (!z->dom) {
+        osdm_dms_desc d = {z->degree, z->nverts, z->verts, z->nfaces, z->tri, z->knots};
+        osdm_dms_domain *nd = NULL;
+        st = osdm_dms_domain_create(&d, &nd, err);
+        if (!st && (osdm_dms_num_nodes(nd) != ch->nodes || osdm_dms_graph_bytes(nd) != ch->graph_bytes)) {
+            st = osdm_fail(err, OSDM_ERR_VERSION,
+                           "saved spline of a build with other DMS graphs: chart %d compiles to %d nodes (%zu bytes), "
+                           "the file says %d (%zu); build it again",
+                           c, osdm_dms_num_nodes(nd), osdm_dms_graph_bytes(nd), ch->nodes, ch->graph_bytes);
+            osdm_dms_domain_destroy(nd);
+        }
+        if (!st) {
+            z->dom = nd;
+            free(z->tri);
+            free(z->verts);
+            free(z->knots);
+            z->tri = NULL;
+            z->verts = z->knots = NULL;
+            atomic_store_explicit(&z->ready, 1, memory_order_release);
+        }
+    }
+    *dom = st ? NULL : z->dom;
+    lazy_unlock(z);
+    return st;
+}
+
+int osdm_patch_num_compiled_charts(const osdm_patch_table *t)
+{
+    int n = 0;
+    for (int c = 0; c < t->ncharts; ++c)
+        n += !t->chart[c].lazy || atomic_load_explicit(&t->chart[c].lazy->ready, memory_order_acquire);
+    return n;
+}
+
 /* ------------------------------------------------------------------ table */
 
 void osdm_patch_table_free(osdm_patch_table *t)
@@ -441,6 +599,7 @@ void osdm_patch_table_free(osdm_patch_table *t)
             free(t->chart[c].faces);
             free(t->chart[c].cp);
             osdm_dms_domain_destroy(t->chart[c].dom);
+            lazy_free(t->chart[c].lazy);
         }
     free(t->chart);
     free(t->patch_of_face);
@@ -518,16 +677,27 @@ static int invert(double *a, double *inv, int nc)
     return 0;
 }
 
+/* Knot t_{v,j} of a development (what its DMS domain's osdm_dms_knot gives: dms.c copies them). */
+static void layout_knot(const chart_layout *L, int n, int v, int j, double p[2])
+{
+    const double *k = j == 0 ? L->verts + 2 * (size_t)v : L->knots + 2 * ((size_t)v * n + j - 1);
+    p[0] = k[0];
+    p[1] = k[1];
+}
+
 /* The core stencil S = M^-1 of a patch, M[beta][gamma] = blossom of B_gamma at X^I_beta
- * (barycentric coordinates in I's triangle q). Returns -1 when M is singular. */
-static int core_stencil(const osdm_patch_table *t, const osdm_dms_domain *dom, int lface, const double q[6],
-                        double *S)
+ * (barycentric coordinates in I's triangle q; X^I_beta of face lface of development L, as
+ * osdm_dms_control_knots orders it). Returns -1 when M is singular. */
+static int core_stencil(const osdm_patch_table *t, const chart_layout *L, int lface, const double q[6], double *S)
 {
     const int n = t->degree, nc = t->ncoef;
     double M[PT_MAXC * PT_MAXC];
     for (int b = 0; b < nc; ++b) {
         double pos[2 * OSDM_DMS_MAX_DEGREE];
-        osdm_dms_control_knots(dom, lface, b, NULL, pos, NULL);
+        int beta[3], nk = 0;
+        osdm_dms_beta_from_index(n, b, beta);
+        for (int c = 0; c < 3; ++c)
+            for (int j = 0; j < beta[c]; ++j, ++nk) layout_knot(L, n, L->tri[3 * lface + c], j, pos + 2 * nk);
         double cur[PT_MAXC], nxt[PT_MAXC];
         cur[0] = 1.0;
         for (int kk = 1; kk <= n; ++kk) {
@@ -759,16 +929,75 @@ static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const 
     return n;
 }
 
+/* The least-squares fit of one fill's coefficients R (OSDM_FILL_NMONO x ncl, on the fill's
+ * control points cl) to the spline on its patches fillpatch[fp0 ..]; N, w, lmap: scratch. */
+static osdm_status fit_fill(const osdm_patch_table *t, int fp0, const int *cl, int ncl, int cone_vertex, double *R,
+                            double *N, double *w, int *lmap, osdm_patch_ws *ws, osdm_error *err)
+{
+    const int nm = OSDM_FILL_NMONO;
+    osdm_status st = OSDM_OK;
+    memset(R, 0, sizeof(double) * (size_t)nm * ncl);
+    memset(N, 0, sizeof(double) * (size_t)nm * nm);
+    /* least squares against the spline on the blend band: a barycentric grid on every fill
+     * face, the points with r1 <= r <= r2, weighted by their share of the face's area */
+    const int G = 40;
+    for (int i = fp0; i < t->nfillpatches && !st; ++i) {
+        const osdm_fill_patch *FP = &t->fillpatch[i];
+        const osdm_patch *P = &t->patch[FP->patch];
+        const double wa = 0.5 * fabs(frame_area2(P->q)) / ((G + 1) * (G + 2) / 2);
+        for (int j = 0; j < P->ncv; ++j) lmap[j] = index_of(cl, ncl, t->cv[P->cv_off + j]);
+        for (int iu = 0; iu <= G && !st; ++iu)
+            for (int iv = 0; iv + iu <= G; ++iv) {
+                double u = (iu + 1.0 / 3) / (G + 1), v = (iv + 1.0 / 3) / (G + 1), l0 = 1 - u - v;
+                double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+                double r = hypot(x[0] - FP->g.z[0], x[1] - FP->g.z[1]);
+                if (r < FP->g.r1 || r > FP->g.r2) continue;
+                if ((st = osdm_patch_eval_basis(t, FP->patch, u, v, 0, 0, w, NULL, ws, err))) break;
+                double mono[OSDM_FILL_NMONO];
+                osdm_fill_monomials_at(&FP->g, x, mono);
+                for (int a2 = 0; a2 < nm; ++a2)
+                    for (int b = 0; b < nm; ++b) N[a2 * nm + b] += wa * mono[a2] * mono[b];
+                for (int j = 0; j < P->ncv; ++j) {
+                    if (w[j] == 0) continue;
+                    const int li = lmap[j];
+                    for (int a2 = 0; a2 < nm; ++a2) R[a2 * ncl + li] += wa * mono[a2] * w[j];
+                }
+            }
+    }
+    if (st) return st;
+    fill_regularize(N, nm);
+    if (spd_solve(N, nm, R, ncl)) {
+        return osdm_fail(err, OSDM_ERR_NUMERICAL, "fill of the cone at vertex %d: singular fitting system",
+                         cone_vertex);
+    }
+    /* The spline has partition of unity on the ring, so the exact fit reproduces constants:
+     * sum_l C[m][l] = (m == 0). Remove the rounding of the normal equations from those sums. */
+    for (int a = 0; a < nm; ++a) {
+        double sum = 0;
+        for (int l = 0; l < ncl; ++l) sum += R[a * ncl + l];
+        const double corr = (sum - (a == 0)) / ncl;
+        for (int l = 0; l < ncl; ++l) R[a * ncl + l] -= corr;
+    }
+    return OSDM_OK;
+}
+
 /* Fits the fill of every cone whose star is evaluable (fill.h, cone_fill_faces) and turns
  * its faces' patches into fill patches; the star faces of other cones become not
- * evaluable (without a fill the spline is wrong near the cone). */
+ * evaluable (without a fill the spline is wrong near the cone). With saved fills, their
+ * coefficients instead of the fit (after checking that they are for the same cones and
+ * control points). */
 static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
-                               osdm_error *err)
+                               const osdm_patch_saved *saved, osdm_error *err)
 {
     const osdm_cones *C = &t->cones;
     const int nm = OSDM_FILL_NMONO;
     enum { FCAP = 1024 };
-    if (!C->ncones) return OSDM_OK;
+    if (!C->ncones) {
+        if (saved && saved->nfills)
+            return osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: %d fills saved, the spline has no cone",
+                             saved->nfills);
+        return OSDM_OK;
+    }
     unsigned char *claimed = calloc((size_t)t->nf + 1, 1);
     int *ffaces = malloc(sizeof(int) * FCAP);
     osdm_fill_geom *fgeom = malloc(sizeof(osdm_fill_geom) * FCAP);
@@ -776,7 +1005,7 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
     int fpcap = 64;
     t->fillpatch = calloc((size_t)fpcap, sizeof *t->fillpatch);
     osdm_patch_ws *ws = NULL;
-    osdm_status st = osdm_patch_ws_create(t, &ws, err);
+    osdm_status st = saved ? OSDM_OK : osdm_patch_ws_create(t, &ws, err);
     if (st) {
         free(claimed);
         free(ffaces);
@@ -860,48 +1089,19 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
         F->coef_off = ncoefall;
         double *R = t->fill_coef + ncoefall;
         ncoefall += nm * ncl;
-        memset(R, 0, sizeof(double) * (size_t)nm * ncl);
-        memset(N, 0, sizeof(double) * (size_t)nm * nm);
-        /* least squares against the spline on the blend band: a barycentric grid on every fill
-         * face, the points with r1 <= r <= r2, weighted by their share of the face's area */
-        const int G = 40;
-        for (int i = fp0; i < t->nfillpatches && !st; ++i) {
-            const osdm_fill_patch *FP = &t->fillpatch[i];
-            const osdm_patch *P = &t->patch[FP->patch];
-            const double wa = 0.5 * fabs(frame_area2(P->q)) / ((G + 1) * (G + 2) / 2);
-            for (int j = 0; j < P->ncv; ++j) lmap[j] = index_of(cl, ncl, t->cv[P->cv_off + j]);
-            for (int iu = 0; iu <= G && !st; ++iu)
-                for (int iv = 0; iv + iu <= G; ++iv) {
-                    double u = (iu + 1.0 / 3) / (G + 1), v = (iv + 1.0 / 3) / (G + 1), l0 = 1 - u - v;
-                    double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
-                    double r = hypot(x[0] - FP->g.z[0], x[1] - FP->g.z[1]);
-                    if (r < FP->g.r1 || r > FP->g.r2) continue;
-                    if ((st = osdm_patch_eval_basis(t, FP->patch, u, v, 0, 0, w, NULL, ws, err))) break;
-                    double mono[OSDM_FILL_NMONO];
-                    osdm_fill_monomials_at(&FP->g, x, mono);
-                    for (int a2 = 0; a2 < nm; ++a2)
-                        for (int b = 0; b < nm; ++b) N[a2 * nm + b] += wa * mono[a2] * mono[b];
-                    for (int j = 0; j < P->ncv; ++j) {
-                        if (w[j] == 0) continue;
-                        const int li = lmap[j];
-                        for (int a2 = 0; a2 < nm; ++a2) R[a2 * ncl + li] += wa * mono[a2] * w[j];
-                    }
-                }
-        }
-        if (st) break;
-        fill_regularize(N, nm);
-        if (spd_solve(N, nm, R, ncl)) {
-            st = osdm_fail(err, OSDM_ERR_NUMERICAL, "fill of the cone at vertex %d: singular fitting system",
-                           cz->vertex);
-            break;
-        }
-        /* The spline has partition of unity on the ring, so the exact fit reproduces constants:
-         * sum_l C[m][l] = (m == 0). Remove the rounding of the normal equations from those sums. */
-        for (int a = 0; a < nm; ++a) {
-            double sum = 0;
-            for (int l = 0; l < ncl; ++l) sum += R[a * ncl + l];
-            const double corr = (sum - (a == 0)) / ncl;
-            for (int l = 0; l < ncl; ++l) R[a * ncl + l] -= corr;
+        if (saved) {
+            const osdm_patch_saved_fill *sf = t->nfills < saved->nfills ? &saved->fill[t->nfills] : NULL;
+            if (!sf || sf->cone != ci || sf->ncp != ncl) {
+                st = osdm_fail(err, OSDM_ERR_PARSE,
+                               "saved spline corrupted: fill %d is of cone %d with %d control points, the file "
+                               "says cone %d with %d",
+                               t->nfills, ci, ncl, sf ? sf->cone : -1, sf ? sf->ncp : 0);
+                break;
+            }
+            memcpy(R, sf->coef, sizeof(double) * (size_t)nm * ncl);
+        } else {
+            st = fit_fill(t, fp0, cl, ncl, cz->vertex, R, N, w, lmap, ws, err);
+            if (st) break;
         }
         t->nfills++;
         /* each fill patch: its spline control points, then the fill's others */
@@ -930,6 +1130,11 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
         }
     }
     if (st) goto done;
+    if (saved && saved->nfills != t->nfills) {
+        st = osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: %d fills saved, the spline has %d",
+                       saved->nfills, t->nfills);
+        goto done;
+    }
     /* move the fill patches' control point lists to the end of cv, extended */
     {
         int total = 0, add = 0;
@@ -966,9 +1171,10 @@ done:
     return st;
 }
 
-osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
-                                    const osdm_controlnet *cn, const osdm_patch_options *opt,
-                                    osdm_patch_table *out, osdm_error *err)
+/* osdm_patch_table_create, or with saved (a saved spline's figures) osdm_patch_table_create_saved. */
+static osdm_status table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                const osdm_controlnet *cn, const osdm_patch_options *opt,
+                                const osdm_patch_saved *saved, osdm_patch_table *out, osdm_error *err)
 {
     memset(out, 0, sizeof *out);
     const int n = k->degree, nc = osdm_dms_num_coefs(n), nf = m->nf;
@@ -1078,12 +1284,27 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
     }
     if (st) goto done;
 
-    /* 3. compile one DMS domain per chart */
+    /* 3. compile one DMS domain per chart (a saved spline's: on first use, osdm_patch_chart_domain) */
     out->ncharts = nlayouts;
     out->chart = calloc((size_t)(nlayouts > 0 ? nlayouts : 1), sizeof *out->chart);
     if (!out->chart) {
         st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
+    }
+    if (saved) {
+        if (saved->ncharts != nlayouts) {
+            st = osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: %d charts saved, the spline has %d",
+                           saved->ncharts, nlayouts);
+            goto done;
+        }
+        for (int c = 0; c < nlayouts && !st; ++c) {
+            if (saved->chart_faces[c] != layouts[c].nfaces)
+                st = osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: chart %d has %d faces, the file says %d",
+                               c, layouts[c].nfaces, saved->chart_faces[c]);
+            else
+                st = check_layout(&layouts[c], n, c, err);
+        }
+        if (st) goto done;
     }
     {
         osdm_status cst = OSDM_OK;
@@ -1095,8 +1316,18 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             chart_layout *L = &layouts[c];
             osdm_chart *ch = &out->chart[c];
             osdm_error e = {OSDM_OK, ""};
-            osdm_dms_desc d = {n, L->nverts, L->verts, L->nfaces, L->tri, L->knots};
-            osdm_status s = osdm_dms_domain_create(&d, &ch->dom, &e);
+            osdm_status s = OSDM_OK;
+            if (saved) {
+                ch->nodes = saved->chart_nodes[c];
+                ch->graph_bytes = (size_t)saved->chart_graph_bytes[c];
+            } else {
+                osdm_dms_desc d = {n, L->nverts, L->verts, L->nfaces, L->tri, L->knots};
+                s = osdm_dms_domain_create(&d, &ch->dom, &e);
+                if (!s) {
+                    ch->nodes = osdm_dms_num_nodes(ch->dom);
+                    ch->graph_bytes = osdm_dms_graph_bytes(ch->dom);
+                }
+            }
             ch->nfaces = L->nfaces;
             ch->faces = L->faces;
             L->faces = NULL;
@@ -1183,6 +1414,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
         for (int p = 0; p < np; ++p) {
             osdm_patch *P = &out->patch[p];
             const osdm_chart *ch = &out->chart[P->chart];
+            const chart_layout *L = &layouts[P->chart];
             int ring[OSDM_PATCH_MAX_RING];
             osdm_cones_face_ring(m, &out->cones, P->face, ring, OSDM_PATCH_MAX_RING);
             int *rl = out->ring + P->ring_off;
@@ -1211,10 +1443,9 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                 }
             P->ncv = ncv;
             P->ncv_spline = ncv;
-            /* geometry */
-            int lv[3];
-            osdm_dms_face_verts(ch->dom, rl[0], lv);
-            for (int c = 0; c < 3; ++c) osdm_dms_knot(ch->dom, lv[c], 0, P->q + 2 * c);
+            /* geometry (the development's: what the chart's domain holds) */
+            const int *lv = L->tri + 3 * rl[0];
+            for (int c = 0; c < 3; ++c) layout_knot(L, n, lv[c], 0, P->q + 2 * c);
             P->e[0] = P->q[2] - P->q[0];
             P->e[1] = P->q[3] - P->q[1];
             P->e[2] = P->q[4] - P->q[0];
@@ -1222,13 +1453,12 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             /* the largest cloud radius of the ring's vertices, measured on the knots themselves */
             double rho = 0;
             for (int j = 0; j < P->nring; ++j) {
-                int fv[3];
-                osdm_dms_face_verts(ch->dom, rl[j], fv);
+                const int *fv = L->tri + 3 * rl[j];
                 for (int c = 0; c < 3; ++c) {
                     double o[2], t0[2];
-                    osdm_dms_knot(ch->dom, fv[c], 0, t0);
+                    layout_knot(L, n, fv[c], 0, t0);
                     for (int q = 1; q <= n; ++q) {
-                        osdm_dms_knot(ch->dom, fv[c], q, o);
+                        layout_knot(L, n, fv[c], q, o);
                         rho = fmax(rho, hypot(o[0] - t0[0], o[1] - t0[1]));
                     }
                 }
@@ -1246,7 +1476,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             P->bez_off = -1;
             for (int c = 0; c < 3; ++c) P->core_lo[c] = 2; /* never */
             if (P->core_ratio > 0.02 &&
-                core_stencil(out, ch->dom, rl[0], P->q, out->bezier + (size_t)p * nc * nc) == 0) {
+                core_stencil(out, L, rl[0], P->q, out->bezier + (size_t)p * nc * nc) == 0) {
                 P->bez_off = p * nc * nc;
                 for (int c = 0; c < 3; ++c) P->core_lo[c] = thr / (A2 / len[c]); /* height onto edge c = A2 / len */
             } else {
@@ -1287,11 +1517,12 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
     out->max_chart_nodes = 0;
     size_t cbytes = 0;
     for (int c = 0; c < nlayouts; ++c) {
-        out->graph_bytes += osdm_dms_graph_bytes(out->chart[c].dom);
+        /* the compiled graphs (a saved spline's as they will be once compiled) */
+        out->graph_bytes += out->chart[c].graph_bytes;
         /* osdm_dms_workspace: a stamp and 6 doubles per node */
-        out->workspace_bytes += ((size_t)osdm_dms_num_nodes(out->chart[c].dom) + 1) * (sizeof(uint32_t) + 6 * sizeof(double));
+        out->workspace_bytes += ((size_t)out->chart[c].nodes + 1) * (sizeof(uint32_t) + 6 * sizeof(double));
         cbytes += sizeof(osdm_chart) + sizeof(int) * (size_t)out->chart[c].nfaces * (1 + nc);
-        int nn = osdm_dms_num_nodes(out->chart[c].dom);
+        int nn = out->chart[c].nodes;
         if (nn > out->max_chart_nodes) out->max_chart_nodes = nn;
     }
     {
@@ -1302,7 +1533,13 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                      sizeof(int) * (size_t)(np ? out->patch[np - 1].cv_off + out->patch[np - 1].ncv : 0) +
                      nb * nc * nc * sizeof(double) + (size_t)nf * (sizeof(int) + 1);
     }
-    if ((st = build_fills(out, m, a, k, err))) goto done;
+    /* a saved spline's charts keep their developments until they are compiled */
+    for (int c = 0; saved && c < nlayouts; ++c)
+        if (!(out->chart[c].lazy = lazy_create(&layouts[c], n))) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            goto done;
+        }
+    if ((st = build_fills(out, m, a, k, saved, err))) goto done;
 done:
     if (layouts)
         for (int c = 0; c < nlayouts; ++c) layout_free(&layouts[c]);
@@ -1316,6 +1553,22 @@ done:
     free(S.dfaces);
     if (st) osdm_patch_table_free(out);
     return st;
+}
+
+osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                    const osdm_controlnet *cn, const osdm_patch_options *opt,
+                                    osdm_patch_table *out, osdm_error *err)
+{
+    return table_create(m, a, k, cn, opt, NULL, out, err);
+}
+
+osdm_status osdm_patch_table_create_saved(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                          const osdm_controlnet *cn, const osdm_patch_options *opt,
+                                          const osdm_patch_saved *saved, osdm_patch_table *out,
+                                          osdm_error *err)
+{
+    if (!saved) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "patch table: no saved figures");
+    return table_create(m, a, k, cn, opt, saved, out, err);
 }
 
 /* ------------------------------------------------------------------ evaluation */
@@ -1355,14 +1608,16 @@ int osdm_patch_in_core(const osdm_patch_table *t, int p, double u, double v)
 static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, double u, double v, int nderiv,
                              osdm_patch_ws *ws, osdm_error *err)
 {
-    const osdm_chart *ch = &t->chart[P->chart];
+    const osdm_dms_domain *dom;
+    osdm_status s = osdm_patch_chart_domain(t, P->chart, &dom, err);
+    if (s) return s;
     if (!ws->dws[P->chart]) {
-        osdm_status s = osdm_dms_workspace_create(ch->dom, &ws->dws[P->chart], err);
+        s = osdm_dms_workspace_create(dom, &ws->dws[P->chart], err);
         if (s) return s;
     }
     const double l0 = 1.0 - u - v;
     const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
-    return osdm_dms_eval_faces(ch->dom, P->nring, t->ring + P->ring_off, x, nderiv, ws->vals, ws->dws[P->chart], err);
+    return osdm_dms_eval_faces(dom, P->nring, t->ring + P->ring_off, x, nderiv, ws->vals, ws->dws[P->chart], err);
 }
 
 /* Chart derivatives (x, y) to (u, v), in place on rows 1..5 of a 6-row block with stride `stride`. */

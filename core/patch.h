@@ -75,11 +75,18 @@ const char *osdm_patch_reason_text(int reason);
 #define OSDM_PATCH_MAX_COEF ((OSDM_DMS_MAX_DEGREE + 1) * (OSDM_DMS_MAX_DEGREE + 2) / 2)
 #define OSDM_PATCH_DEFAULT_CHART_FACES 512
 
+/* A chart whose DMS domain is compiled on first use (a loaded spline's): its development
+ * and the lock that makes the compilation happen once (patch.c). */
+typedef struct osdm_chart_lazy osdm_chart_lazy;
+
 typedef struct osdm_chart {
     int nfaces;             /* faces of the domain */
     int *faces;             /* mesh face of each domain face */
     int *cp;                /* nfaces * ncoef: control point of (domain face, beta) */
-    osdm_dms_domain *dom;
+    osdm_dms_domain *dom;   /* NULL for a lazy chart: use osdm_patch_chart_domain */
+    osdm_chart_lazy *lazy;  /* NULL once built eagerly */
+    int nodes;              /* its DMS graph's nodes and bytes (of the compiled graph, or for a lazy chart */
+    size_t graph_bytes;     /* the saved figures, checked when it compiles) */
 } osdm_chart;
 
 typedef struct osdm_patch {
@@ -149,6 +156,43 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                                     const osdm_controlnet *cn, const osdm_patch_options *opt,
                                     osdm_patch_table *out, osdm_error *err);
 void osdm_patch_table_free(osdm_patch_table *t);
+
+/* What a saved spline keeps of its patch table (spline_io.c): the figures of each chart's
+ * DMS graph and the fills' fitted coefficients, the parts that cost evaluations to remake. */
+typedef struct osdm_patch_saved_fill {
+    int cone, ncp;          /* the cone (osdm_cones index) and the fill's control points */
+    double *coef;           /* OSDM_FILL_NMONO * ncp, as osdm_fill's fill_coef block */
+} osdm_patch_saved_fill;
+
+typedef struct osdm_patch_saved {
+    int ncharts;
+    int *chart_faces;       /* ncharts: faces of each chart's domain */
+    int *chart_nodes;       /* ncharts: nodes of its DMS graph */
+    unsigned long long *chart_graph_bytes; /* ncharts: osdm_dms_graph_bytes of it */
+    int nfills;
+    osdm_patch_saved_fill *fill; /* nfills, in the table's order */
+} osdm_patch_saved;
+
+/* The patch table of a saved spline: everything osdm_patch_table_create builds, made by the
+ * same code from the same parts (so bit-identical), except that (1) the fills take the saved
+ * coefficients instead of being fitted (which evaluates the spline around every cone) and
+ * (2) each chart's DMS domain is compiled on the first evaluation that needs it
+ * (osdm_patch_chart_domain), exactly once whatever the threads; its figures (graph_bytes,
+ * workspace_bytes, bytes) are those of the compiled table, from the saved chart figures,
+ * which the compilation checks. Saved figures that disagree with the table the parts give
+ * fail with OSDM_ERR_PARSE ("saved spline corrupted: ..."). The saved arrays are not kept. */
+osdm_status osdm_patch_table_create_saved(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                          const osdm_controlnet *cn, const osdm_patch_options *opt,
+                                          const osdm_patch_saved *saved, osdm_patch_table *out,
+                                          osdm_error *err);
+
+/* The DMS domain of chart c, compiled now if it is a lazy chart that no evaluation has
+ * needed yet (thread-safe: one thread compiles, the others wait for it). Fails on out of
+ * memory or, for a saved spline, when the graph's size is not the saved one
+ * (OSDM_ERR_VERSION: a file written by a build with other DMS graphs). */
+osdm_status osdm_patch_chart_domain(const osdm_patch_table *t, int c, const osdm_dms_domain **dom, osdm_error *err);
+/* Charts whose domain is compiled (all of them except a saved spline's not yet used ones). */
+int osdm_patch_num_compiled_charts(const osdm_patch_table *t);
 
 /* Scratch of one thread: one DMS workspace per chart, made on first use. */
 typedef struct osdm_patch_ws osdm_patch_ws;

@@ -377,11 +377,16 @@ osdm_status osdm_spline_assemble(osdm_spline_parts *p, int threads, osdm_spline 
     s->at = p->at;
     s->kn = p->kn;
     s->cn = p->cn;
+    osdm_patch_saved table = p->table;
+    const int has_table = p->has_table;
     memset(p, 0, sizeof *p);
     osdm_status st;
     double t0 = now_s();
     osdm_patch_options po = {s->chart_faces, threads};
-    if ((st = osdm_patch_table_create(s->m, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
+    st = has_table ? osdm_patch_table_create_saved(s->m, &s->at, &s->kn, &s->cn, &po, &table, &s->pt, err)
+                   : osdm_patch_table_create(s->m, &s->at, &s->kn, &s->cn, &po, &s->pt, err);
+    osdm_patch_saved_free(&table);
+    if (st) goto fail;
     double t1 = now_s();
     if ((st = finish_figures(s, err))) goto fail;
     osdm_spline_info *in = &s->info;

@@ -1,7 +1,8 @@
 /* spline_io.c: saved splines (osdm_spline_io.h, which documents the format field by
- * field): writing the parts of a spline, reading and validating them (sizes before
- * allocating, then every index, count and key), rebuilding the mesh, and assembling
- * the spline (spline_parts.h: the patch-table stage only). */
+ * field): writing the parts of a spline and its patch table's saved figures, reading
+ * and validating them (sizes before allocating, then every index, count, key and
+ * number), rebuilding the mesh, and assembling the spline (spline_parts.h: the
+ * patch-table stage only, from the saved figures). */
 #include "osdm/osdm_spline_io.h"
 
 #include <math.h>
@@ -21,7 +22,7 @@ _Static_assert(sizeof(double) == 8, "the saved-spline format stores double as bi
 
 #define IO_BYTE_ORDER 0x01020304u
 #define IO_PROBE (-1.5)
-#define IO_SECTIONS 6
+#define IO_SECTIONS 7
 #define IO_STATS_BYTES 88
 
 static const char io_magic[OSDM_SPLINE_MAGIC_SIZE] = {'O', 'S', 'D', 'M', '-', 'S', 'P', 'L'};
@@ -36,9 +37,21 @@ static uint64_t fnv1a64(const unsigned char *p, size_t n)
     return h;
 }
 
+void osdm_patch_saved_free(osdm_patch_saved *t)
+{
+    if (!t) return;
+    free(t->chart_faces);
+    free(t->chart_nodes);
+    free(t->chart_graph_bytes);
+    if (t->fill && t->nfills > 0) free(t->fill[0].coef); /* one block for all the fills (read_table) */
+    free(t->fill);
+    memset(t, 0, sizeof *t);
+}
+
 void osdm_spline_parts_free(osdm_spline_parts *p)
 {
     if (!p) return;
+    osdm_patch_saved_free(&p->table);
     osdm_controlnet_free(&p->cn);
     osdm_knots_free(&p->kn);
     osdm_atlas_free(&p->at);
@@ -220,6 +233,25 @@ osdm_status osdm_spline_save(const osdm_spline *s, void **buf, size_t *size, osd
     put(&w, cn->greville_face, sizeof(int) * (size_t)cn->ncp);
     section_end(&w, at);
 
+    at = section_begin(&w, "PTBL");
+    const osdm_patch_table *t = osdm_spline_patch_table(s);
+    put_i32(&w, t->ncharts);
+    put_i32(&w, t->nfills);
+    put_i32(&w, OSDM_FILL_NMONO);
+    put_i32(&w, 0);
+    for (int c = 0; c < t->ncharts; ++c) {
+        put_i32(&w, t->chart[c].nfaces);
+        put_i32(&w, t->chart[c].nodes);
+        put_u64(&w, (uint64_t)t->chart[c].graph_bytes);
+    }
+    for (int i = 0; i < t->nfills; ++i) {
+        put_i32(&w, t->fill[i].cone);
+        put_i32(&w, t->fill[i].ncp);
+    }
+    for (int i = 0; i < t->nfills; ++i)
+        put(&w, t->fill_coef + t->fill[i].coef_off, sizeof(double) * OSDM_FILL_NMONO * (size_t)t->fill[i].ncp);
+    section_end(&w, at);
+
     if (w.oom) {
         free(w.p);
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "save spline: out of memory");
@@ -290,7 +322,10 @@ static int get_i32(rbuf *r, int *v) { return get(r, v, 4); }
 
 #define CORRUPT(...) osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: " __VA_ARGS__)
 
-/* The next section, which must carry `tag` and a body of exactly `want` bytes. */
+#define ANY_SIZE UINT64_MAX
+
+/* The next section, which must carry `tag` and a body of exactly `want` bytes (ANY_SIZE:
+ * any that fits in the file, for a section whose size depends on counts inside it). */
 static osdm_status section(rbuf *r, const char tag[4], uint64_t want, rbuf *body, osdm_error *err)
 {
     unsigned char hd[16];
@@ -301,7 +336,7 @@ static osdm_status section(rbuf *r, const char tag[4], uint64_t want, rbuf *body
     memcpy(&res, hd + 4, 4);
     memcpy(&size, hd + 8, 8);
     if (res != 0) return CORRUPT("section %.4s: reserved field not 0", tag);
-    if (size != want)
+    if (want != ANY_SIZE && size != want)
         return CORRUPT("section %.4s has %llu bytes, its counts give %llu", tag, (unsigned long long)size,
                        (unsigned long long)want);
     if (size > r->n - r->at) return CORRUPT("section %.4s runs past the end", tag);
@@ -724,6 +759,79 @@ static osdm_status read_controlnet(rbuf *r, osdm_spline_parts *o, osdm_error *er
     return OSDM_OK;
 }
 
+/* The patch table's saved figures: per chart its domain's faces and DMS graph size, per fill
+ * its cone, control points and coefficients. Checked here for ranges and finiteness; the
+ * patch table rebuilt from the other parts checks that they are its own
+ * (osdm_patch_table_create_saved). */
+static osdm_status read_table(rbuf *r, osdm_spline_parts *o, osdm_error *err)
+{
+    const osdm_mesh *m = o->mesh;
+    const int nm = OSDM_FILL_NMONO;
+    int c[4];
+    if (!peek_counts(r, 0, c, sizeof c)) return CORRUPT("section PTBL missing");
+    const int ncharts = c[0], nfills = c[1];
+    if (ncharts < 0 || ncharts > m->nf || nfills < 0 || nfills > m->nv || c[3])
+        return CORRUPT("patch table counts %d charts, %d fills", ncharts, nfills);
+    if (c[2] != nm)
+        return osdm_fail(err, OSDM_ERR_VERSION,
+                         "saved spline with fills of %d monomials: this build's have %d (build it again)", c[2], nm);
+    rbuf b;
+    osdm_status st = section(r, "PTBL", ANY_SIZE, &b, err);
+    if (st) return st;
+    const uint64_t fixed = 16 + 16 * (uint64_t)ncharts + 8 * (uint64_t)nfills;
+    if (b.n < fixed)
+        return CORRUPT("section PTBL has %zu bytes, its counts give at least %llu", b.n, (unsigned long long)fixed);
+    b.at = 16;
+    osdm_patch_saved *t = &o->table;
+    t->ncharts = ncharts;
+    t->chart_faces = alloc((size_t)ncharts, sizeof(int));
+    t->chart_nodes = alloc((size_t)ncharts, sizeof(int));
+    t->chart_graph_bytes = alloc((size_t)ncharts, sizeof(unsigned long long));
+    t->fill = calloc((size_t)(nfills > 0 ? nfills : 1), sizeof *t->fill);
+    if (!t->chart_faces || !t->chart_nodes || !t->chart_graph_bytes || !t->fill)
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int i = 0; i < ncharts; ++i) {
+        uint64_t bytes = 0;
+        get_i32(&b, &t->chart_faces[i]);
+        get_i32(&b, &t->chart_nodes[i]);
+        get(&b, &bytes, 8);
+        t->chart_graph_bytes[i] = bytes;
+        /* a chart's domain holds distinct faces; a graph has at least a node per face and is
+         * far below 2^40 bytes */
+        if (t->chart_faces[i] < 1 || t->chart_faces[i] > m->nf || t->chart_nodes[i] < t->chart_faces[i] ||
+            bytes < (uint64_t)t->chart_nodes[i] || bytes > (1ull << 40))
+            return CORRUPT("chart %d: %d faces, %d graph nodes, %llu graph bytes", i, t->chart_faces[i],
+                           t->chart_nodes[i], (unsigned long long)bytes);
+    }
+    uint64_t total = 0;
+    for (int i = 0; i < nfills; ++i) {
+        get_i32(&b, &t->fill[i].cone);
+        get_i32(&b, &t->fill[i].ncp);
+        if (t->fill[i].cone < 0 || t->fill[i].cone >= m->nv || t->fill[i].ncp < 1 || t->fill[i].ncp > o->cn.ncp)
+            return CORRUPT("fill %d: cone %d, %d control points", i, t->fill[i].cone, t->fill[i].ncp);
+        total += (uint64_t)t->fill[i].ncp;
+    }
+    t->nfills = nfills;
+    if (b.n != fixed + 8 * (uint64_t)nm * total)
+        return CORRUPT("section PTBL has %zu bytes, its counts give %llu", b.n,
+                       (unsigned long long)(fixed + 8 * (uint64_t)nm * total));
+    if (nfills > 0) {
+        double *coef = alloc((size_t)nm * (size_t)total, sizeof(double));
+        if (!coef) {
+            t->nfills = 0;
+            return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        }
+        get(&b, coef, 8 * (size_t)nm * (size_t)total);
+        for (int i = 0; i < nfills; ++i) {
+            t->fill[i].coef = coef;
+            coef += (size_t)nm * t->fill[i].ncp;
+        }
+        if (!all_finite(t->fill[0].coef, (size_t)nm * (size_t)total)) return CORRUPT("fill coefficients are not finite");
+    }
+    o->has_table = 1;
+    return OSDM_OK;
+}
+
 osdm_status osdm_spline_parse(const void *buf, size_t size, const osdm_read_limits *limits, osdm_spline_parts *out,
                               osdm_error *err)
 {
@@ -735,7 +843,8 @@ osdm_status osdm_spline_parse(const void *buf, size_t size, const osdm_read_limi
     if (st) return st;
     rbuf r = {p + OSDM_SPLINE_HEADER_SIZE, size - OSDM_SPLINE_HEADER_SIZE, 0};
     if ((st = read_opts(&r, out, err)) || (st = read_mesh(&r, limits, out, err)) || (st = read_form(&r, out, err)) ||
-        (st = read_atlas(&r, out, err)) || (st = read_knots(&r, out, err)) || (st = read_controlnet(&r, out, err))) {
+        (st = read_atlas(&r, out, err)) || (st = read_knots(&r, out, err)) || (st = read_controlnet(&r, out, err)) ||
+        (st = read_table(&r, out, err))) {
         osdm_spline_parts_free(out);
         return st;
     }

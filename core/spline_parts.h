@@ -2,10 +2,12 @@
  * spline_io.c), and what saving one needs from a spline (spline.c implements both).
  *
  * The parts are exactly what the patch table is built from (mesh, atlas, knots,
- * control net) plus the figures of the holomorphic form that osdm info prints;
- * osdm_spline_assemble runs the last construction stage (osdm_patch_table_create,
- * which also builds the singular-region fills) and fills the singular points and
- * osdm_spline_info as osdm_spline_create does. An assembled spline has no homology
+ * control net) plus the figures of the holomorphic form that osdm info prints and,
+ * from a saved spline, the patch table's saved figures (osdm_patch_saved: the charts'
+ * graph sizes, the fills' coefficients); osdm_spline_assemble runs the last
+ * construction stage (osdm_patch_table_create_saved with them: no fill fitting, charts
+ * compiled on first use; osdm_patch_table_create without) and fills the singular
+ * points and osdm_spline_info as osdm_spline_create does. An assembled spline has no homology
  * basis, and its holomorphic form keeps only the figures (ncomp, stats,
  * coefficients, vertex_order, face_flipped, singular points): omega, basis and
  * conjugate are NULL. Its osdm_spline_info stage seconds are 0 except
@@ -27,10 +29,14 @@ typedef struct osdm_spline_parts {
     osdm_atlas at;
     osdm_knots kn;
     osdm_controlnet cn;
+    int has_table;          /* 1: table holds the saved patch-table figures (arrays owned by the parts) */
+    osdm_patch_saved table;
 } osdm_spline_parts;
 
 /* Frees whatever the parts own (the mesh only when owns_mesh) and zeroes them. */
 void osdm_spline_parts_free(osdm_spline_parts *p);
+/* Frees the arrays of saved patch-table figures that spline_io.c read, and zeroes them. */
+void osdm_patch_saved_free(osdm_patch_saved *t);
 
 /* Reads and checks a saved spline (osdm_spline_io.h) into parts that own their mesh;
  * on failure the parts are empty. The _file form prefixes messages with the path. */

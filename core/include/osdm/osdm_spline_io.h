@@ -1,14 +1,30 @@
 /* osdm_spline_io.h: saved splines. A spline is saved with everything evaluation
  * needs (its mesh, the options it was built with, the affine atlas, the knot clouds,
- * the control net and the figures of its holomorphic form), and loaded without being
- * built again: loading skips the homology, the holomorphic form, the atlas, the knot
- * sweeps and the control net, and runs only the last stage, the patch table
- * (osdm_patch_table_create, singular-region fills included), from the saved parts,
- * so the format does not depend on the patch table's internals. That stage is most of
- * the construction time today (README.md gives the measured load / build ratio).
+ * the control net, the figures of its holomorphic form, and of its patch table what
+ * costs evaluations to remake: the fills' fitted coefficients and each chart's DMS
+ * graph size), and loaded without being built again: loading skips the homology, the
+ * holomorphic form, the atlas, the knot sweeps and the control net, and remakes the
+ * patch table from the saved parts by the construction's own code, except for its
+ * two costly steps: the fills take the saved coefficients (no fitting), and each
+ * chart's DMS domain (the compiled graph of simplex splines, most of the construction
+ * time) is compiled on the first evaluation that needs it instead of at load. So the
+ * format holds no patch table internals beyond those figures, and README.md gives the
+ * measured load / build ratios, with and without a first full evaluation.
  * A loaded spline evaluates bit-identically to the one that was saved (same control
- * stencils, same osdm_spline_evaluate results) and owns a copy of its mesh
- * (osdm_spline_base_mesh).
+ * stencils, same osdm_spline_evaluate results, for any thread count) and owns a copy
+ * of its mesh (osdm_spline_base_mesh).
+ *
+ * Charts compiled on first use: a point in a face's core (the Bezier fast path) needs
+ * no chart; any other compiles its face's chart, once (a lock per chart: concurrent
+ * evaluations are safe, one thread compiles while the others needing that chart
+ * wait), so the first evaluations of a loaded spline cost what the build's compilation
+ * would have, spread over the charts they touch. A compilation that fails (out of
+ * memory; a graph of another size than the file says: OSDM_ERR_VERSION, a file of a
+ * build with other DMS graphs) fails that evaluation with its error. osdm_spline_info's
+ * memory figures (memory_bytes, memory_bytes_graph, workspace_bytes) are those of the
+ * spline with every chart compiled, the same as the built spline's: what it holds once
+ * every chart has been evaluated; until then each uncompiled chart holds its
+ * development instead of its graph (far smaller).
  *
  * What a loaded spline lacks: the homology basis and the holomorphic form's per-edge
  * data (the form itself, its harmonic basis and conjugates), which only `osdm uv`
@@ -17,7 +33,7 @@
  * are 0 except seconds_patches, the patch table built by the load.
  *
  * ---------------------------------------------------------------------------
- * File format, version 1 (OSDM_SPLINE_FORMAT_VERSION)
+ * File format, version 2 (OSDM_SPLINE_FORMAT_VERSION; version 1 had no PTBL section)
  *
  * Integers (i32: int32, u8/u16/u32/u64: unsigned) and doubles (f64: IEEE 754
  * binary64) are stored in the byte order of the machine that wrote the file;
@@ -28,7 +44,7 @@
  * Header, 64 bytes:
  *   off  size  field
  *     0     8  magic          the bytes 'O' 'S' 'D' 'M' '-' 'S' 'P' 'L' (OSDM_SPLINE_MAGIC)
- *     8     4  u32 version    1
+ *     8     4  u32 version    2
  *    12     4  u32 byte_order 0x01020304 as the writer stores it (reads back as 0x04030201 swapped)
  *    16     1  u8  int_size   sizeof(int) = 4
  *    17     1  u8  double_size sizeof(double) = 8
@@ -36,13 +52,13 @@
  *    20     4  u32 header_size 64
  *    24     8  f64 probe      -1.5 (checks the floating-point format)
  *    32     8  u64 payload_size bytes after the header: the file is exactly 64 + payload_size bytes
- *    40     4  u32 section_count 6
+ *    40     4  u32 section_count 7
  *    44     4  u32 flags      0
  *    48     8  u64 checksum   FNV-1a 64 (offset basis 0xcbf29ce484222325, prime 0x100000001b3)
  *                             over the payload bytes, one byte at a time
  *    56     8  u64 reserved   0
  *
- * Payload: six sections in this order, each a 16-byte section header
+ * Payload: seven sections in this order, each a 16-byte section header
  *     u32 tag (four ASCII bytes, in file order), u32 reserved (0), u64 size (bytes of the body)
  * followed by its body, whose size must be exactly the one the counts below give.
  * nv = number of vertices, nf = number of triangles (from MESH), n = degree (from OPTS).
@@ -99,24 +115,44 @@
  *     The per-vertex / per-edge / per-face maps to control points are not stored: they
  *     follow from the mesh, the atlas's in_domain and the degree, and the loader
  *     recomputes them and requires the counts and every key to agree with them.
+ *   "PTBL"  the patch table's saved figures (16 + 16 ncharts + 8 nfills + 8 nmono S bytes,
+ *           S the sum of the fills' ncp)
+ *       i32 ncharts        shared developments (DMS domains), 0 .. nf
+ *       i32 nfills         fills of singular disks, 0 .. nv
+ *       i32 nmono          monomials of a fill polynomial (fill.h OSDM_FILL_NMONO; another
+ *                          count is refused with OSDM_ERR_VERSION)
+ *       i32 reserved       0
+ *       ncharts records, 16 bytes each: i32 faces (of the chart's domain, 1 .. nf),
+ *           i32 nodes (of its DMS graph, >= faces), u64 graph_bytes (osdm_dms_graph_bytes,
+ *           nodes .. 2^40)
+ *       nfills records, 8 bytes each: i32 cone (index among the atlas's cones, 0 .. nv - 1),
+ *           i32 ncp (the fill's control points, 1 .. CNET ncp)
+ *       f64 coef[nmono S]          each fill's block in turn, monomial m's coefficient on
+ *                                  control point l at m ncp + l (finite)
+ *     The loader rebuilds the patch table from the sections above and requires the same
+ *     number of charts with these face counts, and the same fills (cone, ncp, in order);
+ *     a chart's graph, when it compiles, must have exactly these nodes and bytes.
  *
  * Loading checks, in this order, each failure one line in err->message:
  *   fewer than 8 bytes or other first bytes    OSDM_ERR_PARSE    "not a saved spline (no OSDM-SPL magic)"
  *                                                                 (or "saved spline truncated: ..." when the
  *                                                                 bytes present are a prefix of the magic)
  *   shorter than the header                     OSDM_ERR_PARSE    "saved spline truncated: N bytes, ..."
- *   version other than 1                        OSDM_ERR_VERSION  "saved spline of format version V: this
- *                                                                 build reads version 1"
+ *   version other than 2                        OSDM_ERR_VERSION  "saved spline of format version V: this
+ *                                                                 build reads version 2"
  *   other byte order, type sizes or doubles     OSDM_ERR_VERSION  "saved spline written on a machine of ..."
  *   any other header field not as above        OSDM_ERR_PARSE    "saved spline header corrupted: ..."
  *   file size not 64 + payload_size             OSDM_ERR_PARSE    "saved spline truncated: ..." / "... bytes
  *                                                                 after its end"
  *   checksum mismatch                           OSDM_ERR_CHECKSUM "saved spline corrupted: checksum ..."
  *   a section or value out of place (sizes are checked before anything of that size is allocated;
- *   indices, counts, keys, finiteness; the mesh must rebuild exactly)
+ *   indices, counts, keys, finiteness; the mesh must rebuild exactly; the patch table the
+ *   parts give must have the saved charts and fills)
  *                                               OSDM_ERR_PARSE    "saved spline corrupted: ..."
+ *   fills of another number of monomials        OSDM_ERR_VERSION  "saved spline with fills of M monomials: ..."
  *   more vertices or faces than the limits      OSDM_ERR_LIMIT
- *   the patch table's own failures (as osdm_spline_create's last stage)
+ *   the patch table's own failures (as osdm_spline_create's last stage; a development the DMS
+ *   compilation would refuse is refused at load: OSDM_ERR_NONFINITE, OSDM_ERR_DEGENERATE_FACE)
  * osdm_spline_load_file adds OSDM_ERR_IO for a file that cannot be opened or read.
  * The file functions prefix the message with the path.
  */
@@ -135,7 +171,7 @@ extern "C" {
 
 #define OSDM_SPLINE_MAGIC "OSDM-SPL"      /* the first 8 bytes of a saved spline */
 #define OSDM_SPLINE_MAGIC_SIZE 8
-#define OSDM_SPLINE_FORMAT_VERSION 1
+#define OSDM_SPLINE_FORMAT_VERSION 2
 #define OSDM_SPLINE_HEADER_SIZE 64
 
 /* The saved form of s in a new buffer (*buf, *size bytes; release it with
