@@ -1,11 +1,17 @@
 /* test_spline_io.c: saved splines (osdm_spline_io.h). Round trips on data/torus.off
  * and data/eight.off give the same mesh, control stencils, patches, figures and
- * bit-identical osdm_spline_evaluate / _evaluate_basis results at random points, and
- * saving the loaded spline gives the same bytes; every truncation in a sampled set
- * of lengths and single-byte flips at many offsets (every header byte, every section
- * header, spread over the payload) are refused with a one-line message; wrong magic,
- * version, byte order and type sizes give the documented statuses and messages;
- * corruption behind a recomputed checksum is caught by validation; limits; files. */
+ * bit-identical osdm_spline_evaluate / _evaluate_basis results at random points and
+ * on every fill patch (eight.off: points in the fill and in the blend band), and
+ * saving the loaded spline gives the same bytes; a loaded spline compiles no chart
+ * at load, none for points in face cores, one for a point off the core, all for a
+ * full evaluation, with the same results on 1 or 4 threads whichever thread compiles
+ * a chart; every truncation in a sampled set of lengths and single-byte flips at many
+ * offsets (every header byte, every section header, spread over the payload, the
+ * patch-table section) are refused with a one-line message on both meshes; wrong
+ * magic, version (1, the format before the PTBL section, included), byte order and
+ * type sizes give the documented statuses and messages; corruption behind a
+ * recomputed checksum is caught by validation (each section, the PTBL's charts and
+ * fills among them); limits; files. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -76,6 +82,8 @@ static int teardown(void **state)
     free_case(&eight);
     return 0;
 }
+
+#define NSEC 7 /* sections of the format (osdm_spline_io.h) */
 
 static void assert_one_line(const osdm_error *err)
 {
@@ -186,6 +194,37 @@ static void compare_splines(const saved_case *c, const osdm_spline *l, const dou
                          OSDM_OK);
         assert_memory_equal(b1, b2, sizeof(double) * 6 * (size_t)k);
     }
+    /* every fill patch: points in the fill, the blend band and beyond, bit for bit */
+    const osdm_patch_table *pt = osdm_spline_patch_table(s);
+    const int nfp = pt->nfillpatches, per = 12;
+    int *ff = malloc(sizeof(int) * (size_t)(nfp * per + 1)), region[3] = {0, 0, 0};
+    double *fuv = malloc(sizeof(double) * 2 * (size_t)(nfp * per + 1));
+    double *q1 = malloc(sizeof(double) * 18 * (size_t)(nfp * per + 1)), *q2 = malloc(sizeof(double) * 18 * (size_t)(nfp * per + 1));
+    for (int i = 0; i < nfp; ++i) {
+        const osdm_patch *P = &pt->patch[pt->fillpatch[i].patch];
+        for (int j = 0; j < per; ++j) {
+            const int k = i * per + j;
+            ff[k] = P->face;
+            st_rnd_uv(&rng, 0, &fuv[2 * k], &fuv[2 * k + 1]);
+            const double u = fuv[2 * k], v = fuv[2 * k + 1], l0 = 1 - u - v;
+            const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+            region[osdm_fill_region(&pt->fillpatch[i].g, x)]++;
+        }
+    }
+    const size_t m3 = 3 * (size_t)nfp * per;
+    osdm_eval_output g1 = {q1, q1 + m3, q1 + 2 * m3, q1 + 3 * m3, q1 + 4 * m3, q1 + 5 * m3};
+    osdm_eval_output g2 = {q2, q2 + m3, q2 + 2 * m3, q2 + 3 * m3, q2 + 4 * m3, q2 + 5 * m3};
+    assert_int_equal(osdm_spline_evaluate(s, nfp * per, ff, fuv, ctrl1, 3, &g1, 0, &err), OSDM_OK);
+    assert_int_equal(osdm_spline_evaluate(l, nfp * per, ff, fuv, ctrl2, 3, &g2, 0, &err), OSDM_OK);
+    assert_memory_equal(q1, q2, sizeof(double) * 18 * (size_t)nfp * per);
+    if (nfp > 0) {
+        /* the points reach the fill itself, the blend band and the spline beyond */
+        assert_true(region[0] > 0 && region[1] > 0 && region[2] > 0);
+    }
+    free(ff);
+    free(fuv);
+    free(q1);
+    free(q2);
     free(b1);
     free(b2);
     free(faces);
@@ -223,7 +262,112 @@ static void test_round_trip_torus(void **state)
 static void test_round_trip_eight(void **state)
 {
     (void)state;
+    /* genus 2: cones, whose fills the load takes from the file instead of fitting them */
+    const osdm_patch_table *pt = osdm_spline_patch_table(eight.s);
+    assert_true(pt->nfills >= 2 && pt->nfillpatches > 10);
     round_trip(&eight, 0, NULL);
+}
+
+/* Charts compile on first use: none at load, none for points in face cores, the face's own
+ * chart for a point off its core, all for a full evaluation; the results are the built
+ * spline's whichever thread count compiles them (4 threads racing for the same charts). */
+static void test_lazy_charts(void **state)
+{
+    (void)state;
+    const saved_case *cases[2] = {&torus, &eight};
+    for (int ci = 0; ci < 2; ++ci) {
+        const saved_case *c = cases[ci];
+        const osdm_patch_table *bt = osdm_spline_patch_table(c->s);
+        assert_int_equal(osdm_patch_num_compiled_charts(bt), bt->ncharts);
+        osdm_spline *l = NULL;
+        osdm_error err = {OSDM_OK, ""};
+        assert_int_equal(osdm_spline_load(c->buf, c->size, &l, &err), OSDM_OK);
+        const osdm_patch_table *lt = osdm_spline_patch_table(l);
+        assert_int_equal(lt->ncharts, bt->ncharts);
+        assert_true(lt->ncharts > 1);
+        assert_int_equal(osdm_patch_num_compiled_charts(lt), 0);
+        const int nf = osdm_mesh_num_triangles(c->m), ncp = osdm_spline_num_control_points(l);
+        double *ctrl = malloc(sizeof(double) * 3 * (size_t)ncp);
+        assert_int_equal(osdm_spline_control_values(l, osdm_mesh_positions(c->m), 3, ctrl, &err), OSDM_OK);
+        /* the centroid of every face with a core: the fast path, no chart */
+        int *faces = malloc(sizeof(int) * 3 * (size_t)nf), n = 0, f0 = -1;
+        double *uv = malloc(sizeof(double) * 6 * (size_t)nf), *out = malloc(sizeof(double) * 18 * (size_t)nf);
+        for (int f = 0; f < nf; ++f) {
+            const int p = lt->patch_of_face[f];
+            if (p < 0 || lt->patch[p].fillp >= 0 || !osdm_patch_in_core(lt, p, 1.0 / 3, 1.0 / 3)) continue;
+            faces[n] = f;
+            uv[2 * n] = uv[2 * n + 1] = 1.0 / 3;
+            ++n;
+            if (f0 < 0) f0 = f;
+        }
+        assert_true(n > nf / 2);
+        osdm_eval_output o = {out, out + 3 * (size_t)nf, out + 6 * (size_t)nf, NULL, NULL, NULL};
+        assert_int_equal(osdm_spline_evaluate(l, n, faces, uv, ctrl, 3, &o, 0, &err), OSDM_OK);
+        assert_int_equal(osdm_patch_num_compiled_charts(lt), 0);
+        /* a point on an edge of f0: its chart alone */
+        faces[0] = f0;
+        uv[0] = 0.5;
+        uv[1] = 0;
+        assert_int_equal(osdm_spline_evaluate(l, 1, faces, uv, ctrl, 3, &o, 0, &err), OSDM_OK);
+        assert_int_equal(osdm_patch_num_compiled_charts(lt), 1);
+        const int ch0 = lt->patch[lt->patch_of_face[f0]].chart;
+        const osdm_dms_domain *dom = NULL;
+        assert_int_equal(osdm_patch_chart_domain(lt, ch0, &dom, &err), OSDM_OK);
+        assert_non_null(dom);
+        assert_int_equal(osdm_dms_num_nodes(dom), bt->chart[ch0].nodes);
+        assert_int_equal(osdm_dms_graph_bytes(dom), bt->chart[ch0].graph_bytes);
+        osdm_spline_destroy(l);
+        /* a fresh load evaluated on 4 threads (charts compiled by whichever thread comes
+         * first) and on 1: three points on every face, the built spline's results */
+        for (int threads = 4; threads >= 1; threads -= 3) {
+            assert_int_equal(osdm_spline_load(c->buf, c->size, &l, &err), OSDM_OK);
+            double *ref = malloc(sizeof(double) * 18 * 3 * (size_t)nf), *got = malloc(sizeof(double) * 18 * 3 * (size_t)nf);
+            int *fa = malloc(sizeof(int) * 3 * (size_t)nf);
+            double *fu = malloc(sizeof(double) * 6 * (size_t)nf);
+            for (int f = 0; f < nf; ++f) {
+                static const double pts[3][2] = {{0.2, 0.3}, {0.5, 0.5}, {0.01, 0.6}};
+                for (int j = 0; j < 3; ++j) {
+                    fa[3 * f + j] = f;
+                    fu[6 * f + 2 * j] = pts[j][0];
+                    fu[6 * f + 2 * j + 1] = pts[j][1];
+                }
+            }
+            const size_t n3 = 9 * (size_t)nf;
+            osdm_eval_output e1 = {ref, ref + n3, ref + 2 * n3, ref + 3 * n3, ref + 4 * n3, ref + 5 * n3};
+            osdm_eval_output e2 = {got, got + n3, got + 2 * n3, got + 3 * n3, got + 4 * n3, got + 5 * n3};
+            osdm_status s1 = osdm_spline_evaluate(c->s, 3 * nf, fa, fu, ctrl, 3, &e1, 1, &err);
+            osdm_status s2 = osdm_spline_evaluate(l, 3 * nf, fa, fu, ctrl, 3, &e2, threads, &err);
+            assert_int_equal(s1, s2);
+            assert_memory_equal(ref, got, sizeof(double) * 18 * 3 * (size_t)nf);
+            /* every chart but (eight.off) those of cone faces whose points all lie in the fill
+             * proper, which evaluates no spline */
+            const int compiled = osdm_patch_num_compiled_charts(osdm_spline_patch_table(l));
+            if (bt->nfills == 0) assert_int_equal(compiled, bt->ncharts);
+            else assert_true(compiled > bt->ncharts / 2 && compiled < bt->ncharts);
+            /* the figures, which counted the graphs before they existed, are the built ones */
+            osdm_spline_info a, b;
+            osdm_spline_get_info(c->s, &a);
+            osdm_spline_get_info(l, &b);
+            assert_true(a.memory_bytes == b.memory_bytes && a.memory_bytes_graph == b.memory_bytes_graph &&
+                        a.workspace_bytes == b.workspace_bytes);
+            size_t gb = 0;
+            for (int k = 0; k < bt->ncharts; ++k) {
+                assert_int_equal(osdm_patch_chart_domain(osdm_spline_patch_table(l), k, &dom, &err), OSDM_OK);
+                gb += osdm_dms_graph_bytes(dom);
+            }
+            assert_true((double)gb == b.memory_bytes_graph);
+            assert_int_equal(osdm_patch_num_compiled_charts(osdm_spline_patch_table(l)), bt->ncharts);
+            free(ref);
+            free(got);
+            free(fa);
+            free(fu);
+            osdm_spline_destroy(l);
+        }
+        free(ctrl);
+        free(faces);
+        free(uv);
+        free(out);
+    }
 }
 
 /* A quad torus with some quads given reversed (fan-triangulated, re-oriented) next to an
@@ -289,11 +433,11 @@ static osdm_status try_load(const void *buf, size_t size, osdm_error *err)
     return st;
 }
 
-/* Offsets of the six section headers. */
-static int section_offsets(const unsigned char *p, size_t size, size_t off[6])
+/* Offsets of the section headers. */
+static int section_offsets(const unsigned char *p, size_t size, size_t off[NSEC])
 {
     size_t at = OSDM_SPLINE_HEADER_SIZE;
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < NSEC; ++i) {
         if (at + 16 > size) return -1;
         off[i] = at;
         uint64_t n;
@@ -303,19 +447,19 @@ static int section_offsets(const unsigned char *p, size_t size, size_t off[6])
     return at == size ? 0 : -1;
 }
 
-static void test_truncated(void **state)
+static void truncated(const saved_case *c)
 {
-    (void)state;
-    const saved_case *c = &torus;
     unsigned char *cut = malloc(c->size);
-    size_t off[6];
+    size_t off[NSEC];
     assert_int_equal(section_offsets(c->buf, c->size, off), 0);
-    size_t lens[600];
+    size_t lens[700];
     int n = 0;
     for (size_t k = 0; k <= 2 * OSDM_SPLINE_HEADER_SIZE; ++k) lens[n++] = k;
-    for (int i = 0; i < 6; ++i)
+    for (int i = 0; i < NSEC; ++i)
         for (int d = -2; d <= 18; d += 4) lens[n++] = off[i] + (size_t)d;
     for (int i = 1; i < 300; ++i) lens[n++] = c->size * (size_t)i / 300;
+    /* within the patch-table section, the last */
+    for (int i = 1; i < 40; ++i) lens[n++] = off[NSEC - 1] + (c->size - off[NSEC - 1]) * (size_t)i / 40;
     lens[n++] = c->size - 1;
     osdm_error err;
     for (int i = 0; i < n; ++i) {
@@ -336,21 +480,29 @@ static void test_truncated(void **state)
     free(cut);
 }
 
-static void test_flipped_bytes(void **state)
+static void test_truncated(void **state)
 {
     (void)state;
-    const saved_case *c = &torus;
+    truncated(&torus);
+    truncated(&eight);
+}
+
+static void flipped_bytes(const saved_case *c)
+{
     unsigned char *p = malloc(c->size);
     memcpy(p, c->buf, c->size);
-    size_t off[6];
+    size_t off[NSEC];
     assert_int_equal(section_offsets(c->buf, c->size, off), 0);
-    size_t at[700];
+    size_t at[900];
     int n = 0;
     for (size_t k = 0; k < OSDM_SPLINE_HEADER_SIZE; ++k) at[n++] = k;
-    for (int i = 0; i < 6; ++i)
+    for (int i = 0; i < NSEC; ++i)
         for (size_t k = 0; k < 16; ++k) at[n++] = off[i] + k;
     st_rng rng = {12345};
     for (int i = 0; i < 400; ++i) at[n++] = OSDM_SPLINE_HEADER_SIZE + (size_t)(st_rnd(&rng) * (double)(c->size - 64));
+    /* the patch-table section's body */
+    for (int i = 0; i < 100; ++i)
+        at[n++] = off[NSEC - 1] + 16 + (size_t)(st_rnd(&rng) * (double)(c->size - off[NSEC - 1] - 16));
     at[n++] = c->size - 1;
     osdm_error err;
     int checksum = 0;
@@ -363,9 +515,16 @@ static void test_flipped_bytes(void **state)
         if (at[i] >= OSDM_SPLINE_HEADER_SIZE) assert_int_equal(st, OSDM_ERR_CHECKSUM);
         checksum += st == OSDM_ERR_CHECKSUM;
     }
-    assert_true(checksum > 400);
+    assert_true(checksum > 500);
     assert_memory_equal(p, c->buf, c->size);
     free(p);
+}
+
+static void test_flipped_bytes(void **state)
+{
+    (void)state;
+    flipped_bytes(&torus);
+    flipped_bytes(&eight);
 }
 
 static void test_magic_and_version(void **state)
@@ -383,12 +542,17 @@ static void test_magic_and_version(void **state)
     assert_true(osdm_spline_is_saved(c->buf, c->size));
     assert_int_equal(try_load("OFF\n3 1 0\n", 10, &err), OSDM_ERR_PARSE);
     assert_string_equal(err.message, "not a saved spline (no OSDM-SPL magic)");
-    /* wrong version */
+    /* wrong version: the next one, and 1 (the format before the patch-table section) */
+    assert_int_equal(OSDM_SPLINE_FORMAT_VERSION, 2);
     memcpy(p, c->buf, c->size);
-    uint32_t v = 2;
+    uint32_t v = 3;
     memcpy(p + 8, &v, 4);
     assert_int_equal(try_load(p, c->size, &err), OSDM_ERR_VERSION);
-    assert_string_equal(err.message, "saved spline of format version 2: this build reads version 1");
+    assert_string_equal(err.message, "saved spline of format version 3: this build reads version 2");
+    v = 1;
+    memcpy(p + 8, &v, 4);
+    assert_int_equal(try_load(p, c->size, &err), OSDM_ERR_VERSION);
+    assert_string_equal(err.message, "saved spline of format version 1: this build reads version 2");
     /* the other byte order */
     memcpy(p, c->buf, c->size);
     for (int k = 0; k < 2; ++k) {
@@ -397,7 +561,7 @@ static void test_magic_and_version(void **state)
         t = f[1], f[1] = f[2], f[2] = t;
     }
     assert_int_equal(try_load(p, c->size, &err), OSDM_ERR_VERSION);
-    assert_non_null(strstr(err.message, "other byte order (format version 1)"));
+    assert_non_null(strstr(err.message, "other byte order (format version 2)"));
     /* other type sizes */
     memcpy(p, c->buf, c->size);
     p[16] = 8;
@@ -434,11 +598,14 @@ static void test_validation(void **state)
     (void)state;
     const saved_case *c = &torus;
     unsigned char *p = malloc(c->size);
-    size_t off[6];
+    size_t off[NSEC];
     assert_int_equal(section_offsets(c->buf, c->size, off), 0);
     osdm_error err;
     const int nv = osdm_mesh_num_vertices(c->m), nf = osdm_mesh_num_triangles(c->m);
     const int ncp = osdm_spline_num_control_points(c->s);
+    const osdm_patch_table *pt = osdm_spline_patch_table(c->s);
+    const int ncharts = pt->ncharts;
+    assert_true(ncharts > 1);
     struct {
         size_t at;   /* byte offset of an int32 to overwrite */
         int value;
@@ -457,6 +624,13 @@ static void test_validation(void **state)
         {off[5] + 16 + 24 + 4, 7, "key of control point 0"},   /* key 0's id */
         {off[5] + 16 + 24 + 20 * (size_t)ncp + 4 * ((size_t)ncp + 1), nv, "control stencil index 0"},
         {off[5] + 16 + 24 + 20 * (size_t)ncp + 4, 7, "control stencil offsets"},
+        {off[6] + 16, nf + 1, "patch table counts"},           /* PTBL ncharts */
+        {off[6] + 16, ncharts - 1, "section PTBL has"},        /* one chart less: the sizes disagree */
+        {off[6] + 16 + 4, -1, "patch table counts"},           /* PTBL nfills */
+        {off[6] + 16 + 12, 1, "patch table counts"},           /* PTBL reserved */
+        {off[6] + 16 + 16, 0, "chart 0: 0 faces"},             /* chart 0's faces */
+        {off[6] + 16 + 16 + 16, pt->chart[1].nfaces + 1, "chart 1 has"}, /* in range, not the rebuilt table's */
+        {off[6] + 16 + 16 + 4, pt->chart[0].nfaces - 1, "graph nodes"}, /* fewer nodes than faces */
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         memcpy(p, c->buf, c->size);
@@ -469,13 +643,67 @@ static void test_validation(void **state)
     }
     /* a non-finite stencil weight */
     memcpy(p, c->buf, c->size);
-    double nan = NAN;
+    const double nan = NAN;
     const int *so;
     osdm_spline_control_stencils(c->s, &so, NULL, NULL);
     memcpy(p + off[5] + 16 + 24 + 24 * (size_t)ncp + 4 + 4 * (size_t)so[ncp] + 8 * 5, &nan, 8); /* weight 5 */
     reseal(p, c->size);
     assert_int_equal(try_load(p, c->size, &err), OSDM_ERR_PARSE);
     assert_non_null(strstr(err.message, "control stencil weights are not finite"));
+    /* fills of another number of monomials: another build's format */
+    memcpy(p, c->buf, c->size);
+    memcpy(p + off[6] + 16 + 8, &(int){OSDM_FILL_NMONO + 1}, 4);
+    reseal(p, c->size);
+    assert_int_equal(try_load(p, c->size, &err), OSDM_ERR_VERSION);
+    assert_non_null(strstr(err.message, "fills of"));
+    /* a chart's graph size that is not the one it compiles to: loads (the size is only a
+     * figure until then), and the first evaluation needing that chart fails, one line */
+    memcpy(p, c->buf, c->size);
+    uint64_t gb = (uint64_t)pt->chart[0].graph_bytes + 8;
+    memcpy(p + off[6] + 16 + 16 + 8, &gb, 8);
+    reseal(p, c->size);
+    osdm_spline *ls = NULL;
+    assert_int_equal(osdm_spline_load(p, c->size, &ls, &err), OSDM_OK);
+    {
+        const osdm_patch_table *lt = osdm_spline_patch_table(ls);
+        int face = lt->chart[0].faces[0];
+        while (lt->patch_of_face[face] < 0 || lt->patch[lt->patch_of_face[face]].chart != 0) ++face;
+        double *ctrl = malloc(sizeof(double) * 3 * (size_t)ncp), P[3], uv[2] = {0.5, 0};
+        assert_int_equal(osdm_spline_control_values(ls, osdm_mesh_positions(c->m), 3, ctrl, &err), OSDM_OK);
+        osdm_eval_output o = {P, NULL, NULL, NULL, NULL, NULL};
+        assert_int_equal(osdm_spline_evaluate(ls, 1, &face, uv, ctrl, 3, &o, 1, &err), OSDM_ERR_VERSION);
+        assert_one_line(&err);
+        assert_non_null(strstr(err.message, "other DMS graphs: chart 0 compiles to"));
+        assert_int_equal(osdm_patch_num_compiled_charts(lt), 0);
+        free(ctrl);
+    }
+    osdm_spline_destroy(ls);
+    /* fills (eight.off): a fill's cone not the rebuilt table's, a non-finite coefficient,
+     * no fills at all */
+    {
+        const saved_case *e = &eight;
+        const osdm_patch_table *et = osdm_spline_patch_table(e->s);
+        size_t eo[NSEC];
+        assert_int_equal(section_offsets(e->buf, e->size, eo), 0);
+        unsigned char *q = malloc(e->size);
+        const size_t fills = eo[6] + 16 + 16 + 16 * (size_t)et->ncharts;
+        memcpy(q, e->buf, e->size);
+        memcpy(q + fills, &(int){et->fill[0].cone + 1}, 4);
+        reseal(q, e->size);
+        assert_int_equal(try_load(q, e->size, &err), OSDM_ERR_PARSE);
+        assert_non_null(strstr(err.message, "saved spline corrupted: fill 0 is of cone"));
+        memcpy(q, e->buf, e->size);
+        memcpy(q + fills + 8 * (size_t)et->nfills + 8 * 3, &nan, 8);
+        reseal(q, e->size);
+        assert_int_equal(try_load(q, e->size, &err), OSDM_ERR_PARSE);
+        assert_non_null(strstr(err.message, "fill coefficients are not finite"));
+        memcpy(q, e->buf, e->size);
+        memcpy(q + eo[6] + 16 + 4, &(int){0}, 4);
+        reseal(q, e->size);
+        assert_int_equal(try_load(q, e->size, &err), OSDM_ERR_PARSE);
+        assert_non_null(strstr(err.message, "section PTBL has"));
+        free(q);
+    }
     /* sections in another order */
     memcpy(p, c->buf, c->size);
     memcpy(p + off[0], "OPTZ", 4);
@@ -530,7 +758,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_torus), cmocka_unit_test(test_round_trip_eight),
-        cmocka_unit_test(test_round_trip_polygons),
+        cmocka_unit_test(test_round_trip_polygons), cmocka_unit_test(test_lazy_charts),
         cmocka_unit_test(test_truncated),        cmocka_unit_test(test_flipped_bytes),
         cmocka_unit_test(test_magic_and_version), cmocka_unit_test(test_validation),
         cmocka_unit_test(test_files),
