@@ -2,8 +2,11 @@
 # cli_saved.sh: saved splines on the command line. `osdm build MESH -o FILE` writes a file
 # that eval, tessellate and info take instead of the mesh (told by its first bytes, whatever
 # its name), with byte-identical output (info and tessellate: all but the line naming the
-# input); options that shape the spline must agree with the saved ones; a corrupted,
-# truncated or wrong-version file fails with exit status 2 and one line on stderr.
+# input), eight.off's (fill patches, from the saved fill coefficients) too; re-building a
+# saved file gives the same bytes; options that shape the spline must agree with the saved
+# ones; a corrupted (in any section, the last one, PTBL, included), truncated (within PTBL
+# as well) or wrong-version (3, and 1: the format before PTBL) file fails with exit status
+# 2 and one line on stderr.
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
 OSDM=$1
 MESHES=$2
@@ -103,6 +106,18 @@ if [ -f "$E" ]; then
     mv "$T/out" "$T/eval.mesh"
     expect 0 "$OSDM" eval "$T/eight.osdm" --coords "$T/coords8"
     same "$T/out" "$T/eval.mesh" "eval eight.off"
+    # a tessellation crosses every fill patch (fill, blend band, spline)
+    expect 0 "$OSDM" tessellate "$E" --rate 4 -o "$T/mesh8.obj"
+    expect 0 "$OSDM" tessellate "$T/eight.osdm" --rate 4 -o "$T/saved8.obj"
+    grep -v 'osdm tessellate' "$T/mesh8.obj" >"$T/mesh.body"
+    grep -v 'osdm tessellate' "$T/saved8.obj" >"$T/saved.body"
+    same "$T/mesh.body" "$T/saved.body" "tessellate eight.off"
+    expect 0 "$OSDM" tessellate "$T/eight.osdm" --rate 4 --threads 1 -o "$T/saved8.obj"
+    grep -v 'osdm tessellate' "$T/saved8.obj" >"$T/saved.body"
+    same "$T/mesh.body" "$T/saved.body" "tessellate eight.off --threads 1"
+    # building from the saved file saves the same bytes
+    expect 0 "$OSDM" build "$T/eight.osdm" -o "$T/eight2.osdm"
+    same "$T/eight.osdm" "$T/eight2.osdm" "build from a saved spline"
 fi
 
 # --- options that shape the spline must agree with the saved ones
@@ -130,7 +145,17 @@ W="truncated"
 refused
 head -c 20 "$T/torus.spline" >"$T/bad"
 refused
-replace "$T/torus.spline" 8 2
-W="format version 2"
+# the patch-table section is the last: its chart records end the file (the torus has no fills)
+replace "$T/torus.spline" $((size - 3)) 1
+W="checksum"
+refused
+head -c $((size - 40)) "$T/torus.spline" >"$T/bad"
+W="truncated"
+refused
+replace "$T/torus.spline" 8 3
+W="format version 3"
+refused
+replace "$T/torus.spline" 8 1
+W="format version 1: this build reads version 2"
 refused
 exit 0
