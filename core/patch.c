@@ -242,6 +242,7 @@ typedef struct chart_layout {
     int *tri;      /* 3 nfaces local vertex ids */
     double *verts; /* 2 nverts */
     double *knots; /* 2 n nverts */
+    double *vrho;  /* nverts: cloud radius of each vertex (made for the patches) */
 } chart_layout;
 
 static void layout_free(chart_layout *L)
@@ -250,6 +251,7 @@ static void layout_free(chart_layout *L)
     free(L->tri);
     free(L->verts);
     free(L->knots);
+    free(L->vrho);
     memset(L, 0, sizeof *L);
 }
 
@@ -685,17 +687,40 @@ static void layout_knot(const chart_layout *L, int n, int v, int j, double p[2])
     p[1] = k[1];
 }
 
+/* Index tables of the blossom recurrence: child[k][g][i] is the index at level k - 1 of
+ * gamma - e_i for the index g at level k (-1 where gamma_i = 0); beta[b] is beta of index b. */
+typedef struct blossom_tab {
+    short child[PT_MAXK][PT_MAXC][3];
+    int beta[PT_MAXC][3];
+} blossom_tab;
+
+static void blossom_tab_init(blossom_tab *bt, int n)
+{
+    for (int kk = 1; kk <= n; ++kk)
+        for (int g = 0; g < osdm_dms_num_coefs(kk); ++g) {
+            int e[3];
+            osdm_dms_beta_from_index(kk, g, e);
+            for (int i = 0; i < 3; ++i) {
+                int d[3] = {e[0], e[1], e[2]};
+                d[i]--;
+                bt->child[kk][g][i] = (short)(e[i] == 0 ? -1 : osdm_dms_beta_index(kk - 1, d));
+            }
+        }
+    for (int b = 0; b < osdm_dms_num_coefs(n); ++b) osdm_dms_beta_from_index(n, b, bt->beta[b]);
+}
+
 /* The core stencil S = M^-1 of a patch, M[beta][gamma] = blossom of B_gamma at X^I_beta
  * (barycentric coordinates in I's triangle q; X^I_beta of face lface of development L, as
  * osdm_dms_control_knots orders it). Returns -1 when M is singular. */
-static int core_stencil(const osdm_patch_table *t, const chart_layout *L, int lface, const double q[6], double *S)
+static int core_stencil(const osdm_patch_table *t, const blossom_tab *bt, const chart_layout *L, int lface,
+                        const double q[6], double *S)
 {
     const int n = t->degree, nc = t->ncoef;
     double M[PT_MAXC * PT_MAXC];
     for (int b = 0; b < nc; ++b) {
         double pos[2 * OSDM_DMS_MAX_DEGREE];
-        int beta[3], nk = 0;
-        osdm_dms_beta_from_index(n, b, beta);
+        const int *beta = bt->beta[b];
+        int nk = 0;
         for (int c = 0; c < 3; ++c)
             for (int j = 0; j < beta[c]; ++j, ++nk) layout_knot(L, n, L->tri[3 * lface + c], j, pos + 2 * nk);
         double cur[PT_MAXC], nxt[PT_MAXC];
@@ -705,14 +730,11 @@ static int core_stencil(const osdm_patch_table *t, const chart_layout *L, int lf
             bary(q, q + 2, q + 4, pos + 2 * (kk - 1), l);
             int ncl = osdm_dms_num_coefs(kk);
             for (int g = 0; g < ncl; ++g) {
-                int e[3];
-                osdm_dms_beta_from_index(kk, g, e);
+                const short *ch = bt->child[kk][g];
                 double s = 0;
                 for (int i = 0; i < 3; ++i) {
-                    if (e[i] == 0) continue;
-                    int d[3] = {e[0], e[1], e[2]};
-                    d[i]--;
-                    s += l[i] * cur[osdm_dms_beta_index(kk - 1, d)];
+                    if (ch[i] < 0) continue;
+                    s += l[i] * cur[ch[i]];
                 }
                 nxt[g] = s;
             }
@@ -1408,10 +1430,55 @@ static osdm_status table_create(const osdm_mesh *m, const osdm_atlas *a, const o
             off += nring[t];
         }
         osdm_status pst = OSDM_OK;
+        blossom_tab btab;
+        blossom_tab_init(&btab, n);
+        /* each local vertex's cloud radius, measured on the knots themselves */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 32) num_threads(nt)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+#endif
+        for (int c = 0; c < nlayouts; ++c) {
+            chart_layout *L = &layouts[c];
+            L->vrho = malloc(sizeof(double) * (size_t)(L->nverts + 1));
+            if (!L->vrho) {
+#ifdef _OPENMP
+#pragma omp critical(osdm_patch_err)
+#endif
+                pst = OSDM_ERR_OUT_OF_MEMORY;
+                continue;
+            }
+            for (int v = 0; v < L->nverts; ++v) {
+                double r = 0, o[2], t0[2];
+                layout_knot(L, n, v, 0, t0);
+                for (int q = 1; q <= n; ++q) {
+                    layout_knot(L, n, v, q, o);
+                    r = fmax(r, hypot(o[0] - t0[0], o[1] - t0[1]));
+                }
+                L->vrho[v] = r;
+            }
+        }
+        if (pst) {
+            st = osdm_fail(err, pst, "out of memory");
+            goto patches_done;
+        }
+#ifdef _OPENMP
+#pragma omp parallel num_threads(nt)
+#endif
+        {
+        /* slot[cp]: cp's place in the patch's list being made, -1 (reset after each patch) */
+        int *slot = malloc(sizeof(int) * (size_t)(cn->ncp + 1));
+        if (!slot) {
+#ifdef _OPENMP
+#pragma omp critical(osdm_patch_err)
+#endif
+            pst = OSDM_ERR_OUT_OF_MEMORY;
+        } else {
+            for (int i = 0; i < cn->ncp; ++i) slot[i] = -1;
+        }
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 32)
 #endif
         for (int p = 0; p < np; ++p) {
+            if (!slot) continue;
             osdm_patch *P = &out->patch[p];
             const osdm_chart *ch = &out->chart[P->chart];
             const chart_layout *L = &layouts[P->chart];
@@ -1422,6 +1489,10 @@ static osdm_status table_create(const osdm_mesh *m, const osdm_atlas *a, const o
             for (int j = 0; j < P->nring; ++j) {
                 rl[j] = find_local(sorted[P->chart], ch->nfaces, ring[j]);
                 if (rl[j] < 0) bad = 1;
+            }
+            for (int j = 0; j < P->nring * nc && !bad; ++j) {
+                const int cp = ch->cp[rl[j / nc] * nc + j % nc];
+                bad = cp < 0 || cp >= cn->ncp;
             }
             if (bad) {
 #ifdef _OPENMP
@@ -1435,12 +1506,14 @@ static osdm_status table_create(const osdm_mesh *m, const osdm_atlas *a, const o
             unsigned short *map = out->cvmap + (size_t)P->ring_off * nc;
             for (int j = 0; j < P->nring; ++j)
                 for (int b = 0; b < nc; ++b) {
-                    int cp = ch->cp[rl[j] * nc + b], i;
-                    for (i = 0; i < ncv; ++i)
-                        if (cv[i] == cp) break;
-                    if (i == ncv) cv[ncv++] = cp;
-                    map[j * nc + b] = (unsigned short)i;
+                    const int cp = ch->cp[rl[j] * nc + b];
+                    if (slot[cp] < 0) {
+                        slot[cp] = ncv;
+                        cv[ncv++] = cp;
+                    }
+                    map[j * nc + b] = (unsigned short)slot[cp];
                 }
+            for (int i = 0; i < ncv; ++i) slot[cv[i]] = -1;
             P->ncv = ncv;
             P->ncv_spline = ncv;
             /* geometry (the development's: what the chart's domain holds) */
@@ -1450,18 +1523,11 @@ static osdm_status table_create(const osdm_mesh *m, const osdm_atlas *a, const o
             P->e[1] = P->q[3] - P->q[1];
             P->e[2] = P->q[4] - P->q[0];
             P->e[3] = P->q[5] - P->q[1];
-            /* the largest cloud radius of the ring's vertices, measured on the knots themselves */
+            /* the largest cloud radius of the ring's vertices */
             double rho = 0;
             for (int j = 0; j < P->nring; ++j) {
                 const int *fv = L->tri + 3 * rl[j];
-                for (int c = 0; c < 3; ++c) {
-                    double o[2], t0[2];
-                    layout_knot(L, n, fv[c], 0, t0);
-                    for (int q = 1; q <= n; ++q) {
-                        layout_knot(L, n, fv[c], q, o);
-                        rho = fmax(rho, hypot(o[0] - t0[0], o[1] - t0[1]));
-                    }
-                }
+                for (int c = 0; c < 3; ++c) rho = fmax(rho, L->vrho[fv[c]]);
             }
             P->rho = rho;
             double A2 = frame_area2(P->q), len[3], per = 0, lmax = 0;
@@ -1476,17 +1542,22 @@ static osdm_status table_create(const osdm_mesh *m, const osdm_atlas *a, const o
             P->bez_off = -1;
             for (int c = 0; c < 3; ++c) P->core_lo[c] = 2; /* never */
             if (P->core_ratio > 0.02 &&
-                core_stencil(out, L, rl[0], P->q, out->bezier + (size_t)p * nc * nc) == 0) {
+                core_stencil(out, &btab, L, rl[0], P->q, out->bezier + (size_t)p * nc * nc) == 0) {
                 P->bez_off = p * nc * nc;
                 for (int c = 0; c < 3; ++c) P->core_lo[c] = thr / (A2 / len[c]); /* height onto edge c = A2 / len */
             } else {
                 P->core_ratio = 0;
             }
         }
-        if (pst) {
-            st = osdm_fail(err, pst, "patch table: a ring face is missing from its chart");
+        free(slot);
+        }
+        if (pst == OSDM_ERR_OUT_OF_MEMORY) {
+            st = osdm_fail(err, pst, "out of memory");
+        } else if (pst) {
+            st = osdm_fail(err, pst, "patch table: a ring face is missing from its chart or has no control points");
         }
     }
+patches_done:
     for (int c = 0; c < nlayouts; ++c) free(sorted[c]);
     free(sorted);
     if (st) goto done;
