@@ -25,7 +25,11 @@
  * until it does; chart_faces = 1 gives one development per face, its ring.
  * The patch of I evaluates exactly the basis functions of I's ring faces in
  * its chart's domain (osdm_dms_eval_faces), so the choice of charts changes
- * the result only by rounding.
+ * the result only by rounding. A saved spline's table (osdm_patch_table_create_saved)
+ * is made by the same code but keeps each chart's development and compiles its
+ * domain on the first evaluation that needs it (osdm_patch_chart_domain): the
+ * patches' geometry and core stencils come from the developments, which the
+ * domains copy exactly, so both tables are the same bit for bit.
  *
  * Fast path. With rho the largest cloud radius among the ring's vertices, no
  * basis function of another face and no knot line of I's own reaches a point
