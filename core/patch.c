@@ -562,9 +562,9 @@ osdm_status osdm_patch_chart_domain(const osdm_patch_table *t, int c, const osdm
         osdm_dms_domain *nd = NULL;
         st = osdm_dms_domain_create(&d, &nd, err);
         if (!st && (osdm_dms_num_nodes(nd) != ch->nodes || osdm_dms_graph_bytes(nd) != ch->graph_bytes)) {
-            st = osdm_fail(err, OSDM_ERR_VERSION,
-                           "saved spline of a build with other DMS graphs: chart %d compiles to %d nodes (%zu bytes), "
-                           "the file says %d (%zu); build it again",
+            st = osdm_fail(err, OSDM_ERR_PARSE,
+                           "saved spline corrupted or of a build with other DMS graphs: chart %d compiles to %d nodes "
+                           "(%zu bytes), the file says %d (%zu)",
                            c, osdm_dms_num_nodes(nd), osdm_dms_graph_bytes(nd), ch->nodes, ch->graph_bytes);
             osdm_dms_domain_destroy(nd);
         }

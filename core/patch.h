@@ -193,7 +193,7 @@ osdm_status osdm_patch_table_create_saved(const osdm_mesh *m, const osdm_atlas *
 /* The DMS domain of chart c, compiled now if it is a lazy chart that no evaluation has
  * needed yet (thread-safe: one thread compiles, the others wait for it). Fails on out of
  * memory or, for a saved spline, when the graph's size is not the saved one
- * (OSDM_ERR_VERSION: a file written by a build with other DMS graphs). */
+ * (OSDM_ERR_PARSE: a corrupted file, or one of a build with other DMS graphs). */
 osdm_status osdm_patch_chart_domain(const osdm_patch_table *t, int c, const osdm_dms_domain **dom, osdm_error *err);
 /* Charts whose domain is compiled (all of them except a saved spline's not yet used ones). */
 int osdm_patch_num_compiled_charts(const osdm_patch_table *t);

@@ -3,7 +3,8 @@
 # core (and meshFile.cpp for PLY/STL) is compiled a second time here, instrumented
 # with -fsanitize=fuzzer-no-link,address,undefined and assertions on, so the rest
 # of the build stays an ordinary one. Per harness H (obj, off, meshfile, topology,
-# spline) these tests, label "fuzz":
+# spline, spline_load: saved splines, whose seeds seedgen makes too) these tests,
+# label "fuzz":
 #   fuzz_H             fuzzes for a fixed number of runs, deterministic (run_fuzz.cmake),
 #                      capped by -max_total_time, from the seed corpora;
 #   fuzz_H_regressions runs the harness once on each file of regressions/H/ (and,
@@ -75,6 +76,10 @@ endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/core/spline.c AND EXISTS ${PROJECT_SOURCE_DIR}/core/include/osdm/osdm_spline.h)
   osdm_fuzz_harness(spline fuzz_spline.c)
   list(APPEND fuzz_harnesses spline)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/core/spline_io.c)
+    osdm_fuzz_harness(spline_load fuzz_spline_load.c)
+    list(APPEND fuzz_harnesses spline_load)
+  endif()
 else()
   message(STATUS "fuzz: no core/spline.c yet, fuzz_spline not built")
 endif()
@@ -91,7 +96,8 @@ foreach(f ${shared_small})
     list(APPEND shared_found ${f})
   endif()
 endforeach()
-add_test(NAME fuzz_seeds COMMAND osdm_fuzz_seedgen ${fuzz_bin}/seeds ${shared_found})
+add_test(NAME fuzz_seeds COMMAND osdm_fuzz_seedgen ${fuzz_bin}/seeds --saved ${PROJECT_SOURCE_DIR}/data/eight.off
+                                  ${shared_found})
 set_tests_properties(fuzz_seeds PROPERTIES FIXTURES_SETUP osdm_fuzz_seeds LABELS fuzz)
 
 # Per harness: runs, a time cap (seconds), the longest input and the seed dirs. The
@@ -104,9 +110,12 @@ set(fuzz_off_args 100000 25 4096 "${fuzz_src}/seeds/off|${gen}/off|${OSDM_SHARED
 set(fuzz_meshfile_args 30000 25 4096 "${fuzz_src}/seeds/meshfile|${gen}/meshfile")
 set(fuzz_topology_args 60000 25 4096 "${gen}/arrays")
 set(fuzz_spline_args 12000 40 4096 "${gen}/arrays")
+# the saved splines of seedgen's small meshes are 15-60 KB
+set(fuzz_spline_load_args 50000 20 131072 "${gen}/saved")
 # Full-size inputs replayed once, no truncation.
 set(fuzz_obj_replay "${OSDM_SHARED_MESHES}/*.obj|${OSDM_SHARED_MESHES}/bad/*.obj")
 set(fuzz_off_replay "${OSDM_SHARED_MESHES}/*.off")
+set(fuzz_spline_load_replay "${gen}/saved_large/*")
 
 foreach(h ${fuzz_harnesses})
   list(GET fuzz_${h}_args 0 runs)
@@ -129,6 +138,9 @@ foreach(h ${fuzz_harnesses})
            COMMAND ${CMAKE_COMMAND} -DMODE=replay -DFUZZER=$<TARGET_FILE:fuzz_${h}>
                    -DWORK=${fuzz_bin}/work_${h}_regressions "-DFILES_IN=${replay}" -P ${fuzz_src}/run_fuzz.cmake)
   set_tests_properties(fuzz_${h}_regressions PROPERTIES LABELS fuzz TIMEOUT 120)
+  if(h STREQUAL "spline_load")
+    set_tests_properties(fuzz_${h}_regressions PROPERTIES FIXTURES_REQUIRED osdm_fuzz_seeds)
+  endif()
   file(GLOB pending CONFIGURE_DEPENDS ${fuzz_src}/pending/${h}/*)
   foreach(f ${pending})
     get_filename_component(n ${f} NAME_WE)

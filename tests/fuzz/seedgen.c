@@ -5,8 +5,15 @@
  *                                      and big endian, extra properties; STL ASCII
  *                                      and binary),
  *   OUT/arrays/NAME.bin                for fuzz_topology / fuzz_spline (fuzz_arrays.h),
- *                                      also from every shared mesh small enough.
- * Usage: seedgen OUT [SHARED_MESH...]. Deterministic: the same files every run.
+ *                                      also from every shared mesh small enough,
+ *   OUT/saved/NAME.osdm                for fuzz_spline_load: the saved splines of a small
+ *                                      torus (degrees 2 and 3, one chart per face too) and
+ *                                      of a genus-2 chain, after the harness's control
+ *                                      byte (fuzz_spline_load.c),
+ *   OUT/saved_large/NAME.osdm          the same for the mesh after --saved (data/eight.off:
+ *                                      cones and fills, too large to fuzz; replayed once).
+ * Usage: seedgen OUT [--saved MESH.off] [SHARED_MESH...]. Deterministic: the same files
+ * every run.
  */
 #include <math.h>
 #include <stdint.h>
@@ -17,6 +24,8 @@
 
 #include "fuzz_arrays.h"
 #include "osdm/osdm_io.h"
+#include "osdm/osdm_spline.h"
+#include "osdm/osdm_spline_io.h"
 #include "test_meshes.h"
 
 /* A polygon mesh (the generators give triangles; cube and quads are polygons). */
@@ -211,6 +220,50 @@ static void write_arrays(const poly_mesh *m, const char *name, unsigned flags, c
     close_out(f);
 }
 
+/* The saved spline of t (degree, chart faces) as fuzz_spline_load seeds: with the control
+ * byte ctl, and once more with 0 (no checksum fix, no evaluation). */
+static void write_saved(const char *dir, osdm_mesh *m, const char *name, int degree, int chart_faces, unsigned ctl)
+{
+    osdm_error err = {OSDM_OK, ""};
+    osdm_spline_options o;
+    osdm_spline_options_default(&o);
+    o.degree = degree;
+    o.chart_faces = chart_faces;
+    o.threads = 1;
+    osdm_spline *s = NULL;
+    void *buf = NULL;
+    size_t size = 0;
+    if (!m || osdm_spline_create(m, &o, &s, &err) || osdm_spline_save(s, &buf, &size, &err)) {
+        fprintf(stderr, "seedgen: saved %s: %s\n", name, err.message);
+        exit(1);
+    }
+    for (int plain = 0; plain < 2; ++plain) {
+        char file[256];
+        snprintf(file, sizeof file, "%s%s.osdm", name, plain ? "_plain" : "");
+        FILE *f = open_out(dir, file);
+        fputc(plain ? 0 : (int)ctl, f);
+        if (fwrite(buf, 1, size, f) != size) {
+            perror("seedgen");
+            exit(1);
+        }
+        close_out(f);
+    }
+    osdm_spline_buffer_free(buf);
+    osdm_spline_destroy(s);
+}
+
+static void write_saved_test(const test_mesh *t, const char *name, int degree, int chart_faces, unsigned ctl)
+{
+    osdm_error err = {OSDM_OK, ""};
+    osdm_mesh *m = tm_build(t, &err);
+    if (!m) {
+        fprintf(stderr, "seedgen: %s: %s\n", name, err.message);
+        exit(1);
+    }
+    write_saved("saved", m, name, degree, chart_faces, ctl);
+    osdm_mesh_destroy(m);
+}
+
 static poly_mesh from_test(const test_mesh *t)
 {
     poly_mesh m = {t->nv, t->nf, t->pos, NULL, t->tri};
@@ -298,9 +351,32 @@ int main(int argc, char **argv)
     arrays_variants(&pm, "torus_tetra", 1);
     all_formats(&cube, "cube");
     arrays_variants(&cube, "cube", 1);
+    /* saved splines (fuzz_spline_load): control bytes 3 (checksum fixed, evaluated), 7 (and
+     * read limits) */
+    write_saved_test(&torus, "torus3", 3, 0, 3);
+    write_saved_test(&torus, "torus2_charts1", 2, 1, 7);
+    write_saved_test(&chain2, "genus2", 3, 0, 3);
+    int first = 2;
+    if (argc > 3 && strcmp(argv[2], "--saved") == 0) {
+        osdm_mesh_arrays a;
+        osdm_error err;
+        osdm_mesh *m = NULL;
+        if (osdm_read_off(argv[3], NULL, &a, &err) == OSDM_OK) {
+            osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
+            if (osdm_mesh_create(&d, &m, &err)) m = NULL;
+            osdm_mesh_arrays_free(&a);
+        }
+        if (!m) {
+            fprintf(stderr, "seedgen: %s: %s\n", argv[3], err.message);
+            return 1;
+        }
+        write_saved("saved_large", m, "large", 3, 0, 3);
+        osdm_mesh_destroy(m);
+        first = 4;
+    }
 
     /* Shared meshes small enough for the array harnesses, scaled into +-100. */
-    for (int i = 2; i < argc; ++i) {
+    for (int i = first; i < argc; ++i) {
         osdm_mesh_arrays a;
         osdm_error err;
         size_t n = strlen(argv[i]);

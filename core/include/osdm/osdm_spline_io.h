@@ -19,8 +19,9 @@
  * evaluations are safe, one thread compiles while the others needing that chart
  * wait), so the first evaluations of a loaded spline cost what the build's compilation
  * would have, spread over the charts they touch. A compilation that fails (out of
- * memory; a graph of another size than the file says: OSDM_ERR_VERSION, a file of a
- * build with other DMS graphs) fails that evaluation with its error. osdm_spline_info's
+ * memory; a graph of another size than the file says: OSDM_ERR_PARSE, "saved spline
+ * corrupted or of a build with other DMS graphs: ...", since the graph depends on the
+ * knots' geometry) fails that evaluation with its error. osdm_spline_info's
  * memory figures (memory_bytes, memory_bytes_graph, workspace_bytes) are those of the
  * spline with every chart compiled, the same as the built spline's: what it holds once
  * every chart has been evaluated; until then each uncompiled chart holds its
@@ -131,7 +132,8 @@
  *                                  control point l at m ncp + l (finite)
  *     The loader rebuilds the patch table from the sections above and requires the same
  *     number of charts with these face counts, and the same fills (cone, ncp, in order);
- *     a chart's graph, when it compiles, must have exactly these nodes and bytes.
+ *     A chart's graph, when it compiles, must have exactly these nodes and bytes (the
+ *     evaluation that compiles it fails otherwise, see above).
  *
  * Loading checks, in this order, each failure one line in err->message:
  *   fewer than 8 bytes or other first bytes    OSDM_ERR_PARSE    "not a saved spline (no OSDM-SPL magic)"
