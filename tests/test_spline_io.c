@@ -671,9 +671,10 @@ static void test_validation(void **state)
         double *ctrl = malloc(sizeof(double) * 3 * (size_t)ncp), P[3], uv[2] = {0.5, 0};
         assert_int_equal(osdm_spline_control_values(ls, osdm_mesh_positions(c->m), 3, ctrl, &err), OSDM_OK);
         osdm_eval_output o = {P, NULL, NULL, NULL, NULL, NULL};
-        assert_int_equal(osdm_spline_evaluate(ls, 1, &face, uv, ctrl, 3, &o, 1, &err), OSDM_ERR_VERSION);
+        assert_int_equal(osdm_spline_evaluate(ls, 1, &face, uv, ctrl, 3, &o, 1, &err), OSDM_ERR_PARSE);
         assert_one_line(&err);
-        assert_non_null(strstr(err.message, "other DMS graphs: chart 0 compiles to"));
+        assert_non_null(strstr(err.message, "saved spline corrupted or of a build with other DMS graphs: chart 0 "
+                                            "compiles to"));
         assert_int_equal(osdm_patch_num_compiled_charts(lt), 0);
         free(ctrl);
     }
