@@ -1003,6 +1003,34 @@ static osdm_status fit_fill(const osdm_patch_table *t, int fp0, const int *cl, i
     return OSDM_OK;
 }
 
+/* Drops the patches of faces that lost theirs (OSDM_PATCH_NO_FILL), renumbering the others in
+ * order (patch_of_face, fill patches), with the figures over the patches left. Their ring, cv
+ * and Bezier blocks stay where they are (counted in bytes: still allocated). */
+static void drop_lost_patches(osdm_patch_table *t)
+{
+    for (int i = 0; i < t->nfillpatches; ++i) t->fillpatch[i].patch = t->patch[t->fillpatch[i].patch].face;
+    int np = 0;
+    for (int p = 0; p < t->npatches; ++p) {
+        const int f = t->patch[p].face;
+        if (t->patch_of_face[f] != p) continue;
+        t->patch[np] = t->patch[p];
+        t->patch_of_face[f] = np++;
+    }
+    for (int i = 0; i < t->nfillpatches; ++i) t->fillpatch[i].patch = t->patch_of_face[t->fillpatch[i].patch];
+    if (np == t->npatches) return;
+    t->npatches = np;
+    t->max_ring = t->max_cv = 0;
+    t->area = t->core_area = 0;
+    for (int p = 0; p < np; ++p) {
+        const osdm_patch *P = &t->patch[p];
+        if (P->nring > t->max_ring) t->max_ring = P->nring;
+        if (P->ncv > t->max_cv) t->max_cv = P->ncv;
+        double A = 0.5 * frame_area2(P->q);
+        t->area += A;
+        t->core_area += A * P->core_ratio * P->core_ratio;
+    }
+}
+
 /* Fits the fill of every cone whose star is evaluable (fill.h, cone_fill_faces) and turns
  * its faces' patches into fill patches; the star faces of other cones become not
  * evaluable (without a fill the spline is wrong near the cone). With saved fills, their
@@ -1182,6 +1210,7 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
         t->bytes += sizeof(int) * (size_t)(add + ncpall + nmap) + sizeof(double) * (size_t)ncoefall +
                     sizeof(osdm_fill_patch) * (size_t)t->nfillpatches + sizeof(osdm_fill) * (size_t)t->nfills;
     }
+    drop_lost_patches(t);
 done:
     free(w);
     free(lmap);

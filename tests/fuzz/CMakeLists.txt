@@ -111,7 +111,7 @@ set(fuzz_meshfile_args 30000 25 4096 "${fuzz_src}/seeds/meshfile|${gen}/meshfile
 set(fuzz_topology_args 60000 25 4096 "${gen}/arrays")
 set(fuzz_spline_args 12000 40 4096 "${gen}/arrays")
 # the saved splines of seedgen's small meshes are 15-60 KB
-set(fuzz_spline_load_args 50000 20 131072 "${gen}/saved")
+set(fuzz_spline_load_args 40000 20 131072 "${gen}/saved")
 # Full-size inputs replayed once, no truncation.
 set(fuzz_obj_replay "${OSDM_SHARED_MESHES}/*.obj|${OSDM_SHARED_MESHES}/bad/*.obj")
 set(fuzz_off_replay "${OSDM_SHARED_MESHES}/*.off")

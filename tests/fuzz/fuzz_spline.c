@@ -21,7 +21,10 @@
  *
  * Bugs found this way (inputs in regressions/spline/): splines built around a
  * (nearly) degenerate face image of the holomorphic form evaluated wrongly (fixed
- * in core/forms.c by classifying such faces as flipped).
+ * in core/forms.c by classifying such faces as flipped); the patches of faces next to a
+ * cone whose star could not all be filled were left in the patch table after those faces
+ * became not evaluable, so osdm_spline_num_patches counted them (fixed in core/patch.c:
+ * drop_lost_patches).
  */
 #include <math.h>
 
