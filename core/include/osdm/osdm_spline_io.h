@@ -25,7 +25,7 @@
  * memory figures (memory_bytes, memory_bytes_graph, workspace_bytes) are those of the
  * spline with every chart compiled, the same as the built spline's: what it holds once
  * every chart has been evaluated; until then each uncompiled chart holds its
- * development instead of its graph (far smaller).
+ * development instead of its graph (at most 2 % of its size).
  *
  * What a loaded spline lacks: the homology basis and the holomorphic form's per-edge
  * data (the form itself, its harmonic basis and conjugates), which only `osdm uv`
