@@ -1,18 +1,24 @@
 /* patch.c: the patch table: evaluability, charts (shared developments compiled
- * into DMS domains), per-face patches with their control points, the exact
- * core Bezier stencils, and the evaluation of one point (see patch.h). */
+ * into DMS domains, at once or, for a saved spline, on first use), per-face patches
+ * with their control points, the exact core Bezier stencils, the singular-region
+ * fills, and the evaluation of one point (see patch.h). */
 #include "patch.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#ifndef __STDC_NO_THREADS__
+#include <threads.h>
+#endif
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 #include "error.h"
+#include "simplex.h"
 
 #define PT_MAXC OSDM_PATCH_MAX_COEF
 #define PT_MAXK (OSDM_DMS_MAX_DEGREE + 1)
@@ -239,6 +245,7 @@ typedef struct chart_layout {
     int *tri;      /* 3 nfaces local vertex ids */
     double *verts; /* 2 nverts */
     double *knots; /* 2 n nverts */
+    double *vrho;  /* nverts: cloud radius of each vertex (made for the patches) */
 } chart_layout;
 
 static void layout_free(chart_layout *L)
@@ -247,6 +254,7 @@ static void layout_free(chart_layout *L)
     free(L->tri);
     free(L->verts);
     free(L->knots);
+    free(L->vrho);
     memset(L, 0, sizeof *L);
 }
 
@@ -434,6 +442,158 @@ static int push_layout(chart_layout **layouts, int *n, int *cap, chart_layout *L
     return 0;
 }
 
+/* ------------------------------------------------------------------ lazy charts */
+
+/* A saved spline's chart until an evaluation needs its domain: the development it is
+ * compiled from (freed once compiled) and a lock so that one thread compiles it. */
+struct osdm_chart_lazy {
+    atomic_int ready;       /* 1 once dom is set (store release, load acquire) */
+#ifndef __STDC_NO_THREADS__
+    mtx_t lock;
+#else
+    atomic_flag lock;       /* a spin lock where C11 threads are missing */
+#endif
+    osdm_dms_domain *dom;   /* written under the lock */
+    int degree, nverts, nfaces;
+    int *tri;
+    double *verts, *knots;
+};
+
+static int lazy_lock_init(osdm_chart_lazy *z)
+{
+#ifndef __STDC_NO_THREADS__
+    return mtx_init(&z->lock, mtx_plain) == thrd_success ? 0 : -1;
+#else
+    atomic_flag_clear(&z->lock);
+    return 0;
+#endif
+}
+
+static void lazy_lock(osdm_chart_lazy *z)
+{
+#ifndef __STDC_NO_THREADS__
+    mtx_lock(&z->lock);
+#else
+    while (atomic_flag_test_and_set_explicit(&z->lock, memory_order_acquire)) {
+    }
+#endif
+}
+
+static void lazy_unlock(osdm_chart_lazy *z)
+{
+#ifndef __STDC_NO_THREADS__
+    mtx_unlock(&z->lock);
+#else
+    atomic_flag_clear_explicit(&z->lock, memory_order_release);
+#endif
+}
+
+static void lazy_free(osdm_chart_lazy *z)
+{
+    if (!z) return;
+#ifndef __STDC_NO_THREADS__
+    mtx_destroy(&z->lock);
+#endif
+    osdm_dms_domain_destroy(z->dom);
+    free(z->tri);
+    free(z->verts);
+    free(z->knots);
+    free(z);
+}
+
+/* A lazy chart over layout L, taking its arrays (L->faces stays). NULL when out of memory. */
+static osdm_chart_lazy *lazy_create(chart_layout *L, int degree)
+{
+    osdm_chart_lazy *z = calloc(1, sizeof *z);
+    if (!z) return NULL;
+    if (lazy_lock_init(z)) {
+        free(z);
+        return NULL;
+    }
+    atomic_init(&z->ready, 0);
+    z->degree = degree;
+    z->nverts = L->nverts;
+    z->nfaces = L->nfaces;
+    z->tri = L->tri;
+    z->verts = L->verts;
+    z->knots = L->knots;
+    L->tri = NULL;
+    L->verts = L->knots = NULL;
+    return z;
+}
+
+/* What osdm_dms_domain_create would refuse in a development (dms.c's own checks: finite
+ * coordinates, faces of nonzero area), checked when a chart's compilation is put off so
+ * that the refusal comes at construction as for a compiled chart. */
+static osdm_status check_layout(const chart_layout *L, int n, int c, osdm_error *err)
+{
+    if (L->nverts < 3 || L->nfaces < 1)
+        return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "patch table: chart %d has %d vertices and %d faces", c,
+                         L->nverts, L->nfaces);
+    for (int i = 0; i < 2 * L->nverts; ++i)
+        if (!isfinite(L->verts[i]))
+            return osdm_fail(err, OSDM_ERR_NONFINITE, "patch table: chart %d: vertex %d is not finite", c, i / 2);
+    for (size_t i = 0; i < 2 * (size_t)n * (size_t)L->nverts; ++i)
+        if (!isfinite(L->knots[i]))
+            return osdm_fail(err, OSDM_ERR_NONFINITE, "patch table: chart %d: a knot of vertex %zu is not finite", c,
+                             i / 2 / (size_t)n);
+    for (int f = 0; f < L->nfaces; ++f) {
+        const int *q = L->tri + 3 * f;
+        if (q[0] == q[1] || q[1] == q[2] || q[0] == q[2] ||
+            osdm_orient2d_sign(L->verts + 2 * q[0], L->verts + 2 * q[1], L->verts + 2 * q[2]) == 0)
+            return osdm_fail(err, OSDM_ERR_DEGENERATE_FACE, "patch table: chart %d: face %d has zero area", c, f);
+    }
+    return OSDM_OK;
+}
+
+osdm_status osdm_patch_chart_domain(const osdm_patch_table *t, int c, const osdm_dms_domain **dom, osdm_error *err)
+{
+    const osdm_chart *ch = &t->chart[c];
+    osdm_chart_lazy *z = ch->lazy;
+    if (!z) {
+        *dom = ch->dom;
+        return OSDM_OK;
+    }
+    if (atomic_load_explicit(&z->ready, memory_order_acquire)) {
+        *dom = z->dom;
+        return OSDM_OK;
+    }
+    osdm_status st = OSDM_OK;
+    lazy_lock(z);
+    if (!z->dom) {
+        osdm_dms_desc d = {z->degree, z->nverts, z->verts, z->nfaces, z->tri, z->knots};
+        osdm_dms_domain *nd = NULL;
+        st = osdm_dms_domain_create(&d, &nd, err);
+        if (!st && (osdm_dms_num_nodes(nd) != ch->nodes || osdm_dms_graph_bytes(nd) != ch->graph_bytes)) {
+            st = osdm_fail(err, OSDM_ERR_PARSE,
+                           "saved spline corrupted or of a build with other DMS graphs: chart %d compiles to %d nodes "
+                           "(%zu bytes), the file says %d (%zu)",
+                           c, osdm_dms_num_nodes(nd), osdm_dms_graph_bytes(nd), ch->nodes, ch->graph_bytes);
+            osdm_dms_domain_destroy(nd);
+        }
+        if (!st) {
+            z->dom = nd;
+            free(z->tri);
+            free(z->verts);
+            free(z->knots);
+            z->tri = NULL;
+            z->verts = z->knots = NULL;
+            atomic_store_explicit(&z->ready, 1, memory_order_release);
+        }
+    }
+    *dom = st ? NULL : z->dom;
+    lazy_unlock(z);
+    return st;
+}
+
+int osdm_patch_num_compiled_charts(const osdm_patch_table *t)
+{
+    int n = 0;
+    for (int c = 0; c < t->ncharts; ++c)
+        n += !t->chart[c].lazy || atomic_load_explicit(&t->chart[c].lazy->ready, memory_order_acquire);
+    return n;
+}
+
 /* ------------------------------------------------------------------ table */
 
 void osdm_patch_table_free(osdm_patch_table *t)
@@ -444,6 +604,7 @@ void osdm_patch_table_free(osdm_patch_table *t)
             free(t->chart[c].faces);
             free(t->chart[c].cp);
             osdm_dms_domain_destroy(t->chart[c].dom);
+            lazy_free(t->chart[c].lazy);
         }
     free(t->chart);
     free(t->patch_of_face);
@@ -521,16 +682,50 @@ static int invert(double *a, double *inv, int nc)
     return 0;
 }
 
+/* Knot t_{v,j} of a development (what its DMS domain's osdm_dms_knot gives: dms.c copies them). */
+static void layout_knot(const chart_layout *L, int n, int v, int j, double p[2])
+{
+    const double *k = j == 0 ? L->verts + 2 * (size_t)v : L->knots + 2 * ((size_t)v * n + j - 1);
+    p[0] = k[0];
+    p[1] = k[1];
+}
+
+/* Index tables of the blossom recurrence: child[k][g][i] is the index at level k - 1 of
+ * gamma - e_i for the index g at level k (-1 where gamma_i = 0); beta[b] is beta of index b. */
+typedef struct blossom_tab {
+    short child[PT_MAXK][PT_MAXC][3];
+    int beta[PT_MAXC][3];
+} blossom_tab;
+
+static void blossom_tab_init(blossom_tab *bt, int n)
+{
+    for (int kk = 1; kk <= n; ++kk)
+        for (int g = 0; g < osdm_dms_num_coefs(kk); ++g) {
+            int e[3];
+            osdm_dms_beta_from_index(kk, g, e);
+            for (int i = 0; i < 3; ++i) {
+                int d[3] = {e[0], e[1], e[2]};
+                d[i]--;
+                bt->child[kk][g][i] = (short)(e[i] == 0 ? -1 : osdm_dms_beta_index(kk - 1, d));
+            }
+        }
+    for (int b = 0; b < osdm_dms_num_coefs(n); ++b) osdm_dms_beta_from_index(n, b, bt->beta[b]);
+}
+
 /* The core stencil S = M^-1 of a patch, M[beta][gamma] = blossom of B_gamma at X^I_beta
- * (barycentric coordinates in I's triangle q). Returns -1 when M is singular. */
-static int core_stencil(const osdm_patch_table *t, const osdm_dms_domain *dom, int lface, const double q[6],
-                        double *S)
+ * (barycentric coordinates in I's triangle q; X^I_beta of face lface of development L, as
+ * osdm_dms_control_knots orders it). Returns -1 when M is singular. */
+static int core_stencil(const osdm_patch_table *t, const blossom_tab *bt, const chart_layout *L, int lface,
+                        const double q[6], double *S)
 {
     const int n = t->degree, nc = t->ncoef;
     double M[PT_MAXC * PT_MAXC];
     for (int b = 0; b < nc; ++b) {
         double pos[2 * OSDM_DMS_MAX_DEGREE];
-        osdm_dms_control_knots(dom, lface, b, NULL, pos, NULL);
+        const int *beta = bt->beta[b];
+        int nk = 0;
+        for (int c = 0; c < 3; ++c)
+            for (int j = 0; j < beta[c]; ++j, ++nk) layout_knot(L, n, L->tri[3 * lface + c], j, pos + 2 * nk);
         double cur[PT_MAXC], nxt[PT_MAXC];
         cur[0] = 1.0;
         for (int kk = 1; kk <= n; ++kk) {
@@ -538,14 +733,11 @@ static int core_stencil(const osdm_patch_table *t, const osdm_dms_domain *dom, i
             bary(q, q + 2, q + 4, pos + 2 * (kk - 1), l);
             int ncl = osdm_dms_num_coefs(kk);
             for (int g = 0; g < ncl; ++g) {
-                int e[3];
-                osdm_dms_beta_from_index(kk, g, e);
+                const short *ch = bt->child[kk][g];
                 double s = 0;
                 for (int i = 0; i < 3; ++i) {
-                    if (e[i] == 0) continue;
-                    int d[3] = {e[0], e[1], e[2]};
-                    d[i]--;
-                    s += l[i] * cur[osdm_dms_beta_index(kk - 1, d)];
+                    if (ch[i] < 0) continue;
+                    s += l[i] * cur[ch[i]];
                 }
                 nxt[g] = s;
             }
@@ -698,16 +890,98 @@ static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const 
     return n;
 }
 
+/* The least-squares fit of one fill's coefficients R (OSDM_FILL_NMONO x ncl, on the fill's
+ * control points cl) to the spline on its patches fillpatch[fp0 ..]; N, w, lmap: scratch. */
+static osdm_status fit_fill(const osdm_patch_table *t, int fp0, const int *cl, int ncl, int cone_vertex, double *R,
+                            double *N, double *w, int *lmap, osdm_patch_ws *ws, osdm_error *err)
+{
+    const int nm = OSDM_FILL_NMONO;
+    osdm_status st = OSDM_OK;
+    memset(R, 0, sizeof(double) * (size_t)nm * ncl);
+    memset(N, 0, sizeof(double) * (size_t)nm * nm);
+    /* least squares against the spline on the blend band: a barycentric grid on every fill
+     * face, the points with r1 <= r <= r2, weighted by their share of the face's area */
+    const int G = 40;
+    for (int i = fp0; i < t->nfillpatches && !st; ++i) {
+        const osdm_fill_patch *FP = &t->fillpatch[i];
+        const osdm_patch *P = &t->patch[FP->patch];
+        const double wa = 0.5 * fabs(frame_area2(P->q)) / ((G + 1) * (G + 2) / 2);
+        for (int j = 0; j < P->ncv; ++j) lmap[j] = index_of(cl, ncl, t->cv[P->cv_off + j]);
+        for (int iu = 0; iu <= G && !st; ++iu)
+            for (int iv = 0; iv + iu <= G; ++iv) {
+                double u = (iu + 1.0 / 3) / (G + 1), v = (iv + 1.0 / 3) / (G + 1), l0 = 1 - u - v;
+                double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+                double r = hypot(x[0] - FP->g.z[0], x[1] - FP->g.z[1]);
+                if (r < FP->g.r1 || r > FP->g.r2) continue;
+                if ((st = osdm_patch_eval_basis(t, FP->patch, u, v, 0, 0, w, NULL, ws, err))) break;
+                double mono[OSDM_FILL_NMONO];
+                osdm_fill_monomials_at(&FP->g, x, mono);
+                for (int a2 = 0; a2 < nm; ++a2)
+                    for (int b = 0; b < nm; ++b) N[a2 * nm + b] += wa * mono[a2] * mono[b];
+                for (int j = 0; j < P->ncv; ++j) {
+                    if (w[j] == 0) continue;
+                    const int li = lmap[j];
+                    for (int a2 = 0; a2 < nm; ++a2) R[a2 * ncl + li] += wa * mono[a2] * w[j];
+                }
+            }
+    }
+    if (st) return st;
+    osdm_fill_regularize(N, nm);
+    if (osdm_fill_spd_solve(N, nm, R, ncl)) {
+        return osdm_fail(err, OSDM_ERR_NUMERICAL, "fill of the cone at vertex %d: singular fitting system",
+                         cone_vertex);
+    }
+    /* The spline has partition of unity on the ring, so the exact fit reproduces constants:
+     * sum_l C[m][l] = (m == 0). Remove the rounding of the normal equations from those sums. */
+    osdm_fill_fix_constants(R, nm, ncl);
+    return OSDM_OK;
+}
+
+/* Drops the patches of faces that lost theirs (OSDM_PATCH_NO_FILL), renumbering the others in
+ * order (patch_of_face, fill patches), with the figures over the patches left. Their ring, cv
+ * and Bezier blocks stay where they are (counted in bytes: still allocated). */
+static void drop_lost_patches(osdm_patch_table *t)
+{
+    for (int i = 0; i < t->nfillpatches; ++i) t->fillpatch[i].patch = t->patch[t->fillpatch[i].patch].face;
+    int np = 0;
+    for (int p = 0; p < t->npatches; ++p) {
+        const int f = t->patch[p].face;
+        if (t->patch_of_face[f] != p) continue;
+        t->patch[np] = t->patch[p];
+        t->patch_of_face[f] = np++;
+    }
+    for (int i = 0; i < t->nfillpatches; ++i) t->fillpatch[i].patch = t->patch_of_face[t->fillpatch[i].patch];
+    if (np == t->npatches) return;
+    t->npatches = np;
+    t->max_ring = t->max_cv = 0;
+    t->area = t->core_area = 0;
+    for (int p = 0; p < np; ++p) {
+        const osdm_patch *P = &t->patch[p];
+        if (P->nring > t->max_ring) t->max_ring = P->nring;
+        if (P->ncv > t->max_cv) t->max_cv = P->ncv;
+        double A = 0.5 * frame_area2(P->q);
+        t->area += A;
+        t->core_area += A * P->core_ratio * P->core_ratio;
+    }
+}
+
 /* Fits the fill of every cone whose star is evaluable (fill.h, cone_fill_faces) and turns
  * its faces' patches into fill patches; the star faces of other cones become not
- * evaluable (without a fill the spline is wrong near the cone). */
+ * evaluable (without a fill the spline is wrong near the cone). With saved fills, their
+ * coefficients instead of the fit (after checking that they are for the same cones and
+ * control points). */
 static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
-                               osdm_error *err)
+                               const osdm_patch_saved *saved, osdm_error *err)
 {
     const osdm_cones *C = &t->cones;
     const int nm = OSDM_FILL_NMONO;
     enum { FCAP = 1024 };
-    if (!C->ncones) return OSDM_OK;
+    if (!C->ncones) {
+        if (saved && saved->nfills)
+            return osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: %d fills saved, the spline has no cone",
+                             saved->nfills);
+        return OSDM_OK;
+    }
     unsigned char *claimed = calloc((size_t)t->nf + 1, 1);
     int *ffaces = malloc(sizeof(int) * FCAP);
     osdm_fill_geom *fgeom = malloc(sizeof(osdm_fill_geom) * FCAP);
@@ -715,7 +989,7 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
     int fpcap = 64;
     t->fillpatch = calloc((size_t)fpcap, sizeof *t->fillpatch);
     osdm_patch_ws *ws = NULL;
-    osdm_status st = osdm_patch_ws_create(t, &ws, err);
+    osdm_status st = saved ? OSDM_OK : osdm_patch_ws_create(t, &ws, err);
     if (st) {
         free(claimed);
         free(ffaces);
@@ -799,44 +1073,20 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
         F->coef_off = ncoefall;
         double *R = t->fill_coef + ncoefall;
         ncoefall += nm * ncl;
-        memset(R, 0, sizeof(double) * (size_t)nm * ncl);
-        memset(N, 0, sizeof(double) * (size_t)nm * nm);
-        /* least squares against the spline on the blend band: a barycentric grid on every fill
-         * face, the points with r1 <= r <= r2, weighted by their share of the face's area */
-        const int G = 40;
-        for (int i = fp0; i < t->nfillpatches && !st; ++i) {
-            const osdm_fill_patch *FP = &t->fillpatch[i];
-            const osdm_patch *P = &t->patch[FP->patch];
-            const double wa = 0.5 * fabs(frame_area2(P->q)) / ((G + 1) * (G + 2) / 2);
-            for (int j = 0; j < P->ncv; ++j) lmap[j] = index_of(cl, ncl, t->cv[P->cv_off + j]);
-            for (int iu = 0; iu <= G && !st; ++iu)
-                for (int iv = 0; iv + iu <= G; ++iv) {
-                    double u = (iu + 1.0 / 3) / (G + 1), v = (iv + 1.0 / 3) / (G + 1), l0 = 1 - u - v;
-                    double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
-                    double r = hypot(x[0] - FP->g.z[0], x[1] - FP->g.z[1]);
-                    if (r < FP->g.r1 || r > FP->g.r2) continue;
-                    if ((st = osdm_patch_eval_basis(t, FP->patch, u, v, 0, 0, w, NULL, ws, err))) break;
-                    double mono[OSDM_FILL_NMONO];
-                    osdm_fill_monomials_at(&FP->g, x, mono);
-                    for (int a2 = 0; a2 < nm; ++a2)
-                        for (int b = 0; b < nm; ++b) N[a2 * nm + b] += wa * mono[a2] * mono[b];
-                    for (int j = 0; j < P->ncv; ++j) {
-                        if (w[j] == 0) continue;
-                        const int li = lmap[j];
-                        for (int a2 = 0; a2 < nm; ++a2) R[a2 * ncl + li] += wa * mono[a2] * w[j];
-                    }
-                }
+        if (saved) {
+            const osdm_patch_saved_fill *sf = t->nfills < saved->nfills ? &saved->fill[t->nfills] : NULL;
+            if (!sf || sf->cone != ci || sf->ncp != ncl) {
+                st = osdm_fail(err, OSDM_ERR_PARSE,
+                               "saved spline corrupted: fill %d is of cone %d with %d control points, the file "
+                               "says cone %d with %d",
+                               t->nfills, ci, ncl, sf ? sf->cone : -1, sf ? sf->ncp : 0);
+                break;
+            }
+            memcpy(R, sf->coef, sizeof(double) * (size_t)nm * ncl);
+        } else {
+            st = fit_fill(t, fp0, cl, ncl, cz->vertex, R, N, w, lmap, ws, err);
+            if (st) break;
         }
-        if (st) break;
-        osdm_fill_regularize(N, nm);
-        if (osdm_fill_spd_solve(N, nm, R, ncl)) {
-            st = osdm_fail(err, OSDM_ERR_NUMERICAL, "fill of the cone at vertex %d: singular fitting system",
-                           cz->vertex);
-            break;
-        }
-        /* The spline has partition of unity on the ring, so the exact fit reproduces constants:
-         * sum_l C[m][l] = (m == 0). Remove the rounding of the normal equations from those sums. */
-        osdm_fill_fix_constants(R, nm, ncl);
         t->nfills++;
         /* each fill patch: its spline control points, then the fill's others */
         for (int i = fp0; i < t->nfillpatches; ++i) {
@@ -864,6 +1114,11 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
         }
     }
     if (st) goto done;
+    if (saved && saved->nfills != t->nfills) {
+        st = osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: %d fills saved, the spline has %d",
+                       saved->nfills, t->nfills);
+        goto done;
+    }
     /* move the fill patches' control point lists to the end of cv, extended */
     {
         int total = 0, add = 0;
@@ -889,6 +1144,7 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
         t->bytes += sizeof(int) * (size_t)(add + ncpall + nmap) + sizeof(double) * (size_t)ncoefall +
                     sizeof(osdm_fill_patch) * (size_t)t->nfillpatches + sizeof(osdm_fill) * (size_t)t->nfills;
     }
+    drop_lost_patches(t);
 done:
     free(w);
     free(lmap);
@@ -900,9 +1156,10 @@ done:
     return st;
 }
 
-osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
-                                    const osdm_controlnet *cn, const osdm_patch_options *opt,
-                                    osdm_patch_table *out, osdm_error *err)
+/* osdm_patch_table_create, or with saved (a saved spline's figures) osdm_patch_table_create_saved. */
+static osdm_status table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                const osdm_controlnet *cn, const osdm_patch_options *opt,
+                                const osdm_patch_saved *saved, osdm_patch_table *out, osdm_error *err)
 {
     memset(out, 0, sizeof *out);
     const int n = k->degree, nc = osdm_dms_num_coefs(n), nf = m->nf;
@@ -1012,12 +1269,27 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
     }
     if (st) goto done;
 
-    /* 3. compile one DMS domain per chart */
+    /* 3. compile one DMS domain per chart (a saved spline's: on first use, osdm_patch_chart_domain) */
     out->ncharts = nlayouts;
     out->chart = calloc((size_t)(nlayouts > 0 ? nlayouts : 1), sizeof *out->chart);
     if (!out->chart) {
         st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
+    }
+    if (saved) {
+        if (saved->ncharts != nlayouts) {
+            st = osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: %d charts saved, the spline has %d",
+                           saved->ncharts, nlayouts);
+            goto done;
+        }
+        for (int c = 0; c < nlayouts && !st; ++c) {
+            if (saved->chart_faces[c] != layouts[c].nfaces)
+                st = osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: chart %d has %d faces, the file says %d",
+                               c, layouts[c].nfaces, saved->chart_faces[c]);
+            else
+                st = check_layout(&layouts[c], n, c, err);
+        }
+        if (st) goto done;
     }
     {
         osdm_status cst = OSDM_OK;
@@ -1029,8 +1301,18 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             chart_layout *L = &layouts[c];
             osdm_chart *ch = &out->chart[c];
             osdm_error e = {OSDM_OK, ""};
-            osdm_dms_desc d = {n, L->nverts, L->verts, L->nfaces, L->tri, L->knots};
-            osdm_status s = osdm_dms_domain_create(&d, &ch->dom, &e);
+            osdm_status s = OSDM_OK;
+            if (saved) {
+                ch->nodes = saved->chart_nodes[c];
+                ch->graph_bytes = (size_t)saved->chart_graph_bytes[c];
+            } else {
+                osdm_dms_desc d = {n, L->nverts, L->verts, L->nfaces, L->tri, L->knots};
+                s = osdm_dms_domain_create(&d, &ch->dom, &e);
+                if (!s) {
+                    ch->nodes = osdm_dms_num_nodes(ch->dom);
+                    ch->graph_bytes = osdm_dms_graph_bytes(ch->dom);
+                }
+            }
             ch->nfaces = L->nfaces;
             ch->faces = L->faces;
             L->faces = NULL;
@@ -1111,12 +1393,58 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             off += nring[t];
         }
         osdm_status pst = OSDM_OK;
+        blossom_tab btab;
+        blossom_tab_init(&btab, n);
+        /* each local vertex's cloud radius, measured on the knots themselves */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 32) num_threads(nt)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+#endif
+        for (int c = 0; c < nlayouts; ++c) {
+            chart_layout *L = &layouts[c];
+            L->vrho = malloc(sizeof(double) * (size_t)(L->nverts + 1));
+            if (!L->vrho) {
+#ifdef _OPENMP
+#pragma omp critical(osdm_patch_err)
+#endif
+                pst = OSDM_ERR_OUT_OF_MEMORY;
+                continue;
+            }
+            for (int v = 0; v < L->nverts; ++v) {
+                double r = 0, o[2], t0[2];
+                layout_knot(L, n, v, 0, t0);
+                for (int q = 1; q <= n; ++q) {
+                    layout_knot(L, n, v, q, o);
+                    r = fmax(r, hypot(o[0] - t0[0], o[1] - t0[1]));
+                }
+                L->vrho[v] = r;
+            }
+        }
+        if (pst) {
+            st = osdm_fail(err, pst, "out of memory");
+            goto patches_done;
+        }
+#ifdef _OPENMP
+#pragma omp parallel num_threads(nt)
+#endif
+        {
+        /* slot[cp]: cp's place in the patch's list being made, -1 (reset after each patch) */
+        int *slot = malloc(sizeof(int) * (size_t)(cn->ncp + 1));
+        if (!slot) {
+#ifdef _OPENMP
+#pragma omp critical(osdm_patch_err)
+#endif
+            pst = OSDM_ERR_OUT_OF_MEMORY;
+        } else {
+            for (int i = 0; i < cn->ncp; ++i) slot[i] = -1;
+        }
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 32)
 #endif
         for (int p = 0; p < np; ++p) {
+            if (!slot) continue;
             osdm_patch *P = &out->patch[p];
             const osdm_chart *ch = &out->chart[P->chart];
+            const chart_layout *L = &layouts[P->chart];
             int ring[OSDM_PATCH_MAX_RING];
             osdm_cones_face_ring(m, &out->cones, P->face, ring, OSDM_PATCH_MAX_RING);
             int *rl = out->ring + P->ring_off;
@@ -1124,6 +1452,10 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             for (int j = 0; j < P->nring; ++j) {
                 rl[j] = find_local(sorted[P->chart], ch->nfaces, ring[j]);
                 if (rl[j] < 0) bad = 1;
+            }
+            for (int j = 0; j < P->nring * nc && !bad; ++j) {
+                const int cp = ch->cp[rl[j / nc] * nc + j % nc];
+                bad = cp < 0 || cp >= cn->ncp;
             }
             if (bad) {
 #ifdef _OPENMP
@@ -1137,35 +1469,28 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             unsigned short *map = out->cvmap + (size_t)P->ring_off * nc;
             for (int j = 0; j < P->nring; ++j)
                 for (int b = 0; b < nc; ++b) {
-                    int cp = ch->cp[rl[j] * nc + b], i;
-                    for (i = 0; i < ncv; ++i)
-                        if (cv[i] == cp) break;
-                    if (i == ncv) cv[ncv++] = cp;
-                    map[j * nc + b] = (unsigned short)i;
+                    const int cp = ch->cp[rl[j] * nc + b];
+                    if (slot[cp] < 0) {
+                        slot[cp] = ncv;
+                        cv[ncv++] = cp;
+                    }
+                    map[j * nc + b] = (unsigned short)slot[cp];
                 }
+            for (int i = 0; i < ncv; ++i) slot[cv[i]] = -1;
             P->ncv = ncv;
             P->ncv_spline = ncv;
-            /* geometry */
-            int lv[3];
-            osdm_dms_face_verts(ch->dom, rl[0], lv);
-            for (int c = 0; c < 3; ++c) osdm_dms_knot(ch->dom, lv[c], 0, P->q + 2 * c);
+            /* geometry (the development's: what the chart's domain holds) */
+            const int *lv = L->tri + 3 * rl[0];
+            for (int c = 0; c < 3; ++c) layout_knot(L, n, lv[c], 0, P->q + 2 * c);
             P->e[0] = P->q[2] - P->q[0];
             P->e[1] = P->q[3] - P->q[1];
             P->e[2] = P->q[4] - P->q[0];
             P->e[3] = P->q[5] - P->q[1];
-            /* the largest cloud radius of the ring's vertices, measured on the knots themselves */
+            /* the largest cloud radius of the ring's vertices */
             double rho = 0;
             for (int j = 0; j < P->nring; ++j) {
-                int fv[3];
-                osdm_dms_face_verts(ch->dom, rl[j], fv);
-                for (int c = 0; c < 3; ++c) {
-                    double o[2], t0[2];
-                    osdm_dms_knot(ch->dom, fv[c], 0, t0);
-                    for (int q = 1; q <= n; ++q) {
-                        osdm_dms_knot(ch->dom, fv[c], q, o);
-                        rho = fmax(rho, hypot(o[0] - t0[0], o[1] - t0[1]));
-                    }
-                }
+                const int *fv = L->tri + 3 * rl[j];
+                for (int c = 0; c < 3; ++c) rho = fmax(rho, L->vrho[fv[c]]);
             }
             P->rho = rho;
             double A2 = frame_area2(P->q), len[3], per = 0, lmax = 0;
@@ -1180,17 +1505,22 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
             P->bez_off = -1;
             for (int c = 0; c < 3; ++c) P->core_lo[c] = 2; /* never */
             if (P->core_ratio > 0.02 &&
-                core_stencil(out, ch->dom, rl[0], P->q, out->bezier + (size_t)p * nc * nc) == 0) {
+                core_stencil(out, &btab, L, rl[0], P->q, out->bezier + (size_t)p * nc * nc) == 0) {
                 P->bez_off = p * nc * nc;
                 for (int c = 0; c < 3; ++c) P->core_lo[c] = thr / (A2 / len[c]); /* height onto edge c = A2 / len */
             } else {
                 P->core_ratio = 0;
             }
         }
-        if (pst) {
-            st = osdm_fail(err, pst, "patch table: a ring face is missing from its chart");
+        free(slot);
+        }
+        if (pst == OSDM_ERR_OUT_OF_MEMORY) {
+            st = osdm_fail(err, pst, "out of memory");
+        } else if (pst) {
+            st = osdm_fail(err, pst, "patch table: a ring face is missing from its chart or has no control points");
         }
     }
+patches_done:
     for (int c = 0; c < nlayouts; ++c) free(sorted[c]);
     free(sorted);
     if (st) goto done;
@@ -1221,11 +1551,12 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
     out->max_chart_nodes = 0;
     size_t cbytes = 0;
     for (int c = 0; c < nlayouts; ++c) {
-        out->graph_bytes += osdm_dms_graph_bytes(out->chart[c].dom);
+        /* the compiled graphs (a saved spline's as they will be once compiled) */
+        out->graph_bytes += out->chart[c].graph_bytes;
         /* osdm_dms_workspace: a stamp and 6 doubles per node */
-        out->workspace_bytes += ((size_t)osdm_dms_num_nodes(out->chart[c].dom) + 1) * (sizeof(uint32_t) + 6 * sizeof(double));
+        out->workspace_bytes += ((size_t)out->chart[c].nodes + 1) * (sizeof(uint32_t) + 6 * sizeof(double));
         cbytes += sizeof(osdm_chart) + sizeof(int) * (size_t)out->chart[c].nfaces * (1 + nc);
-        int nn = osdm_dms_num_nodes(out->chart[c].dom);
+        int nn = out->chart[c].nodes;
         if (nn > out->max_chart_nodes) out->max_chart_nodes = nn;
     }
     {
@@ -1236,7 +1567,13 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                      sizeof(int) * (size_t)(np ? out->patch[np - 1].cv_off + out->patch[np - 1].ncv : 0) +
                      nb * nc * nc * sizeof(double) + (size_t)nf * (sizeof(int) + 1);
     }
-    if ((st = build_fills(out, m, a, k, err))) goto done;
+    /* a saved spline's charts keep their developments until they are compiled */
+    for (int c = 0; saved && c < nlayouts; ++c)
+        if (!(out->chart[c].lazy = lazy_create(&layouts[c], n))) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            goto done;
+        }
+    if ((st = build_fills(out, m, a, k, saved, err))) goto done;
 done:
     if (layouts)
         for (int c = 0; c < nlayouts; ++c) layout_free(&layouts[c]);
@@ -1250,6 +1587,22 @@ done:
     free(S.dfaces);
     if (st) osdm_patch_table_free(out);
     return st;
+}
+
+osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                    const osdm_controlnet *cn, const osdm_patch_options *opt,
+                                    osdm_patch_table *out, osdm_error *err)
+{
+    return table_create(m, a, k, cn, opt, NULL, out, err);
+}
+
+osdm_status osdm_patch_table_create_saved(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                          const osdm_controlnet *cn, const osdm_patch_options *opt,
+                                          const osdm_patch_saved *saved, osdm_patch_table *out,
+                                          osdm_error *err)
+{
+    if (!saved) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "patch table: no saved figures");
+    return table_create(m, a, k, cn, opt, saved, out, err);
 }
 
 /* ------------------------------------------------------------------ evaluation */
@@ -1289,14 +1642,16 @@ int osdm_patch_in_core(const osdm_patch_table *t, int p, double u, double v)
 static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, double u, double v, int nderiv,
                              osdm_patch_ws *ws, osdm_error *err)
 {
-    const osdm_chart *ch = &t->chart[P->chart];
+    const osdm_dms_domain *dom;
+    osdm_status s = osdm_patch_chart_domain(t, P->chart, &dom, err);
+    if (s) return s;
     if (!ws->dws[P->chart]) {
-        osdm_status s = osdm_dms_workspace_create(ch->dom, &ws->dws[P->chart], err);
+        s = osdm_dms_workspace_create(dom, &ws->dws[P->chart], err);
         if (s) return s;
     }
     const double l0 = 1.0 - u - v;
     const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
-    return osdm_dms_eval_faces(ch->dom, P->nring, t->ring + P->ring_off, x, nderiv, ws->vals, ws->dws[P->chart], err);
+    return osdm_dms_eval_faces(dom, P->nring, t->ring + P->ring_off, x, nderiv, ws->vals, ws->dws[P->chart], err);
 }
 
 /* Chart derivatives (x, y) to (u, v), in place on rows 1..5 of a 6-row block with stride `stride`. */
