@@ -289,6 +289,27 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
         s->pole_vertex[s->npoles++] = v;
         if ((st = refine_pole_star(s, m0, v, err))) return st;
     }
+    /* genus >= 2: the one cone needs valence >= 4g - 1 and a mean angle <= pi / 2 there
+     * (conemetric.h): the edges opposite its vertex are halved, round after round */
+    for (int c = 0; c < m0->ncomp; ++c) {
+        const int g = m0->comp[c].genus;
+        if (m0->comp[c].boundary_loops != 0 || g < 2) continue;
+        int val = 0;
+        const int v = osdm_conemetric_choose_cone(m0, c, NULL, &val);
+        if (v < 0 || (have_holo && s->at.in_domain[m0->vert_he[v] / 3])) continue;
+        const int rounds = osdm_conemetric_split_rounds(val, g);
+        for (int r = 0; r < rounds && !st; ++r) {
+            int ln[512], nl = 0;
+            for (int t = 0; t < s->ref.nf && nl + 2 <= 512; ++t)
+                for (int k = 0; k < 3; ++k)
+                    if (s->ref.tri[3 * t + k] == v) {
+                        ln[nl++] = s->ref.tri[3 * t + (k + 1) % 3];
+                        ln[nl++] = s->ref.tri[3 * t + (k + 2) % 3];
+                    }
+            for (int i = 0; i < nl / 2; ++i)
+                if (osdm_refinement_split(&s->ref, ln[2 * i], ln[2 * i + 1], err) == -2) return OSDM_ERR_OUT_OF_MEMORY;
+        }
+    }
     if (s->ref.nf > m0->nf && (st = osdm_refinement_mesh(&s->ref, &rm, err))) return st;
     for (int round = 0;; ++round) {
         const osdm_mesh *m = rm ? rm : m0;
@@ -354,6 +375,7 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
     if (!st) {
         s->info.cone_metric_residual = rep.solve.residual;
         s->info.cone_metric_iterations = rep.solve.iterations;
+        s->info.cone_angle_error = rep.max_cone_error;
         s->cones = calloc((size_t)(rep.ncones + s->npoles) + 1, sizeof *s->cones);
         if (!s->cones) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
         const osdm_mesh *m = rm ? rm : m0;

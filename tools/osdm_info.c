@@ -151,6 +151,7 @@ int cmd_info(int argc, char **argv)
         cJSON_AddNumberToObject(cm, "components", si.cone_components);
         cJSON_AddNumberToObject(cm, "angle_residual", si.cone_metric_residual);
         cJSON_AddNumberToObject(cm, "newton_steps", si.cone_metric_iterations);
+        cJSON_AddNumberToObject(cm, "cone_angle_error", si.cone_angle_error);
         cJSON_AddNumberToObject(o, "uncovered_components", si.uncovered_components);
         cJSON_AddNumberToObject(o, "phantom_faces", si.phantom_faces);
         cJSON_AddNumberToObject(o, "boundary_weak_vertices", si.boundary_weak_vertices);
@@ -209,8 +210,9 @@ int cmd_info(int argc, char **argv)
                        cJSON_GetObjectItem(z, "cone_angle")->valuedouble / 3.14159265358979323846);
             }
             if (si.cone_components)
-                printf("flat cone metric: %d component(s), angle residual %.3g after %d Newton steps\n",
-                       si.cone_components, si.cone_metric_residual, si.cone_metric_iterations);
+                printf("flat cone metric: %d component(s), angle residual %.3g after %d Newton steps, cone angles "
+                       "within %.3g\n",
+                       si.cone_components, si.cone_metric_residual, si.cone_metric_iterations, si.cone_angle_error);
             if (si.phantom_faces || si.boundary_weak_vertices)
                 printf("boundary: phantom strip of %d faces, %d boundary vertices not extended\n",
                        si.phantom_faces, si.boundary_weak_vertices);

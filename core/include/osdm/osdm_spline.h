@@ -159,6 +159,7 @@ typedef struct osdm_spline_info {
     int phantom_faces;            /* faces of the phantom strip beyond the boundary (core/phantom.h) */
     int boundary_weak_vertices;   /* boundary vertices the strip could not extend (their faces not evaluable) */
     double cone_metric_residual;  /* max |angle sum - target| of the flat metric (0 without one) */
+    double cone_angle_error;      /* max |total angle - 2 pi (2g - 1)| at its cones, in the atlas frames */
     int cone_metric_iterations;   /* its Newton steps */
     double seconds_homology, seconds_conformal, seconds_atlas, seconds_knots, seconds_control_net,
         seconds_patches;
