@@ -116,6 +116,7 @@ static osdm_status finish_figures(osdm_spline *s, osdm_error *err)
     if (!s->sing) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     for (int i = 0; i < s->h.nsing; ++i) {
         s->sing[i].vertex = s->h.sing[i].vertex;
+        while (s->sing[i].vertex >= s->m->nv) s->sing[i].vertex = s->ref.vedge[2 * (s->sing[i].vertex - s->m->nv)];
         s->sing[i].order = s->h.sing[i].order;
         s->sing[i].component = s->h.sing[i].component;
         s->sing[i].cone_angle = 2 * SPLINE_PI * (s->h.sing[i].order + 1);
@@ -168,7 +169,7 @@ static osdm_status regularize(osdm_spline *s, osdm_error *err)
         sv[i] = s->h.sing[i].vertex;
         sv[s->h.nsing + i] = s->h.sing[i].order;
     }
-    osdm_status st = osdm_atlas_regularize_singular(s->m, &s->at, sv, sv + s->h.nsing, s->h.nsing, NULL, err);
+    osdm_status st = osdm_atlas_regularize_singular(s->base, &s->at, sv, sv + s->h.nsing, s->h.nsing, NULL, err);
     for (int i = 0; i < s->h.nsing; ++i) s->h.sing[i].vertex = sv[i]; /* where the cone went */
     free(sv);
     return st;
@@ -209,54 +210,57 @@ static osdm_status grow_atlas(osdm_atlas *a, int nf, int nv, osdm_error *err)
 #define SPLINE_POLE_STAR_AREA 2e-4 /* a pole's star is refined until at most this share of its component */
 #define SPLINE_POLE_ROUNDS 3
 
+/* One 1-to-4 split of the star of v (refine.h): its spokes (to nb[0..n)) halved, then its old link
+ * edges (pairs in ln[0..nl), no longer in faces of v): v keeps its valence, the star halves in size. */
+static int split_star_once(osdm_refinement *r, int v, const int *nb, int n, const int *ln, int nl, osdm_error *err)
+{
+    for (int i = 0; i < n; ++i)
+        if (osdm_refinement_split(r, v, nb[i], err) == -2) return -1;
+    for (int i = 0; i < nl / 2; ++i)
+        if (osdm_refinement_split(r, ln[2 * i], ln[2 * i + 1], err) == -2) return -1;
+    return 0;
+}
+
+/* The spokes' other ends (nb) and link edges (ln, pairs) of v's star in the refinement; returns n. */
+static int star_of(const osdm_refinement *r, int v, int *nb, int *ln, int cap, int *nl)
+{
+    int n = 0;
+    *nl = 0;
+    for (int t = 0; t < r->nf; ++t)
+        for (int k = 0; k < 3; ++k)
+            if (r->tri[3 * t + k] == v && n < cap) {
+                nb[n++] = r->tri[3 * t + (k + 1) % 3];
+                ln[(*nl)++] = r->tri[3 * t + (k + 1) % 3];
+                ln[(*nl)++] = r->tri[3 * t + (k + 2) % 3];
+            }
+    return n;
+}
+
 /* Halves the spokes and then the link edges of pole vertex v's star (refine.h) until it holds at most
  * SPLINE_POLE_STAR_AREA of its component's area (3-D; SPLINE_POLE_ROUNDS at most): the
  * removed star, and with it the fill, gets small. */
+static double tri_area3(const double *pos, int a, int b, int c)
+{
+    const double *p = pos + 3 * a, *q = pos + 3 * b, *r = pos + 3 * c;
+    const double x[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, y[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+    const double n[3] = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+    return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
 static osdm_status refine_pole_star(osdm_spline *s, const osdm_mesh *m0, int v, osdm_error *err)
 {
     osdm_refinement *r = &s->ref;
     if (!r->pos) return OSDM_OK;
-    const int c = m0->vert_comp[v];
     double total = 0;
     for (int t = 0; t < m0->nf; ++t)
-        if (m0->tri_comp[t] == c) {
-            const double *a = r->pos + 3 * m0->tri[3 * t], *b = r->pos + 3 * m0->tri[3 * t + 1],
-                         *d = r->pos + 3 * m0->tri[3 * t + 2];
-            double x[3], y[3];
-            for (int k = 0; k < 3; ++k) {
-                x[k] = b[k] - a[k];
-                y[k] = d[k] - a[k];
-            }
-            total += 0.5 * sqrt(pow(x[1] * y[2] - x[2] * y[1], 2) + pow(x[2] * y[0] - x[0] * y[2], 2) +
-                                pow(x[0] * y[1] - x[1] * y[0], 2));
-        }
+        if (m0->tri_comp[t] == m0->vert_comp[v]) total += tri_area3(r->pos, m0->tri[3 * t], m0->tri[3 * t + 1], m0->tri[3 * t + 2]);
     for (int round = 0; round < SPLINE_POLE_ROUNDS; ++round) {
+        int nb[64], ln[128], nl;
+        const int n = star_of(r, v, nb, ln, 64, &nl);
         double star = 0;
-        int nb[64], ln[128], n = 0, nl = 0; /* spokes' other ends; link edges (pairs) */
-        for (int t = 0; t < r->nf; ++t)
-            for (int k = 0; k < 3; ++k) {
-                if (r->tri[3 * t + k] != v) continue;
-                const double *a = r->pos + 3 * v, *b = r->pos + 3 * r->tri[3 * t + (k + 1) % 3],
-                             *d = r->pos + 3 * r->tri[3 * t + (k + 2) % 3];
-                double x[3], y[3];
-                for (int q = 0; q < 3; ++q) {
-                    x[q] = b[q] - a[q];
-                    y[q] = d[q] - a[q];
-                }
-                star += 0.5 * sqrt(pow(x[1] * y[2] - x[2] * y[1], 2) + pow(x[2] * y[0] - x[0] * y[2], 2) +
-                                   pow(x[0] * y[1] - x[1] * y[0], 2));
-                if (n < 64) {
-                    nb[n++] = r->tri[3 * t + (k + 1) % 3];
-                    ln[nl++] = r->tri[3 * t + (k + 1) % 3];
-                    ln[nl++] = r->tri[3 * t + (k + 2) % 3];
-                }
-            }
+        for (int i = 0; i < n; ++i) star += tri_area3(r->pos, v, ln[2 * i], ln[2 * i + 1]);
         if (star <= SPLINE_POLE_STAR_AREA * total) break;
-        /* its spokes halved, then its old link edges (no longer in faces of p): p keeps its valence */
-        for (int i = 0; i < n; ++i)
-            if (osdm_refinement_split(r, v, nb[i], err) == -2) return OSDM_ERR_OUT_OF_MEMORY;
-        for (int i = 0; i < nl / 2; ++i)
-            if (osdm_refinement_split(r, ln[2 * i], ln[2 * i + 1], err) == -2) return OSDM_ERR_OUT_OF_MEMORY;
+        if (split_star_once(r, v, nb, n, ln, nl, err)) return OSDM_ERR_OUT_OF_MEMORY;
     }
     return OSDM_OK;
 }
