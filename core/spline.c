@@ -1020,6 +1020,8 @@ fail:
     return st;
 }
 
+const osdm_mesh *osdm_spline_input_mesh(const osdm_spline *s) { return s->m; }
+
 int osdm_spline_has_cone_parts(const osdm_spline *s) { return s->ph.dm != NULL || !s->at.translation_only; }
 
 osdm_spline_options osdm_spline_used_options(const osdm_spline *s)

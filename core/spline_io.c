@@ -920,4 +920,4 @@ int osdm_spline_file_is_saved(const char *path)
     return osdm_spline_is_saved(b, got);
 }
 
-const osdm_mesh *osdm_spline_base_mesh(const osdm_spline *s) { return s ? osdm_spline_mesh(s) : NULL; }
+const osdm_mesh *osdm_spline_base_mesh(const osdm_spline *s) { return s ? osdm_spline_input_mesh(s) : NULL; }

@@ -50,6 +50,10 @@ osdm_status osdm_spline_parse_file(const char *path, const osdm_read_limits *lim
  * (0 = all); the result does not depend on it. */
 osdm_status osdm_spline_assemble(osdm_spline_parts *parts, int threads, osdm_spline **out, osdm_error *err);
 
+/* The input mesh (osdm_spline_mesh is the domain mesh: the input with phantom faces,
+ * refinements, cut stars, when the spline has them). */
+const osdm_mesh *osdm_spline_input_mesh(const osdm_spline *s);
+
 /* 1 if the spline has parts a saved spline cannot hold yet (a cone-metric atlas,
  * a phantom strip): osdm_spline_save refuses it. */
 int osdm_spline_has_cone_parts(const osdm_spline *s);
