@@ -32,13 +32,15 @@ struct osdm_spline {
     int fmax_cv;
     osdm_phantom ph;        /* the phantom strip beyond m's boundary (empty without one) */
     osdm_mesh *cut;         /* m with the poles' stars cut off onto vertex copies (genus 0), or NULL */
-    int *copy_of;           /* cut->nv - m->nv: the input vertex of each copy */
+    int *copy_of;           /* cut->nv - base->nv: the base vertex of each copy */
+    int ncopies;
     int npoles;             /* closed genus-0 components' removed stars (pole.h) */
     int *pole_vertex;
     osdm_poles poles;
     int ncones;             /* singular points of the cone-metric atlas */
     osdm_spline_singular_point *cones;
-    osdm_mesh *owned_mesh;  /* a loaded spline's own copy of its mesh (spline_parts.h), else NULL */
+    osdm_mesh *owned_mesh;  /* a loaded spline's own copy of its (domain) mesh (spline_parts.h), else NULL */
+    osdm_mesh *owned_input; /* a loaded spline's input mesh when it differs from the domain's, else NULL */
     int chart_faces, atlas_kind; /* as built (osdm_spline_used_options) */
     int degree;
     double knot_fraction;
@@ -105,6 +107,7 @@ void osdm_spline_destroy(osdm_spline *s)
     free(s->cones);
     free(s->sing);
     osdm_mesh_destroy(s->owned_mesh);
+    osdm_mesh_destroy(s->owned_input);
     free(s);
 }
 
@@ -472,6 +475,7 @@ static osdm_status cut_stars(osdm_spline *s, osdm_error *err)
             if (h == m->vert_he[p]) break;
         }
     }
+    s->ncopies = ncopy;
     osdm_mesh_desc d = {nv, pos, m->nf, NULL, tri};
     if ((st = osdm_mesh_create(&d, &s->cut, err))) goto done;
     if (s->cut->nreoriented || memcmp(s->cut->tri, tri, sizeof(int) * 3 * (size_t)m->nf))
@@ -991,6 +995,11 @@ osdm_status osdm_spline_assemble(osdm_spline_parts *p, int threads, osdm_spline 
     for (int i = 0; i < SPLINE_POOL; ++i) atomic_flag_clear(&s->busy[i]);
     s->m = s->base = s->dm = p->mesh;
     s->owned_mesh = p->owns_mesh ? p->mesh : NULL;
+    osdm_spline_domain dom = p->dom;
+    if (dom.input) {
+        s->m = s->base = dom.input;
+        s->owned_input = dom.owns_input ? dom.input : NULL;
+    }
     s->degree = p->degree;
     s->knot_fraction = p->knot_fraction;
     s->chart_faces = p->chart_faces;
@@ -1002,13 +1011,57 @@ osdm_status osdm_spline_assemble(osdm_spline_parts *p, int threads, osdm_spline 
     osdm_patch_saved table = p->table;
     const int has_table = p->has_table;
     memset(p, 0, sizeof *p);
-    osdm_status st;
+    /* the domain's extras: refinement, cut copies, phantom figures, poles, cones */
+    s->copy_of = dom.copy_of;
+    s->ncopies = dom.nv_cut - dom.nv_base;
+    s->pole_vertex = dom.pole_vertex;
+    s->npoles = dom.npoles;
+    s->cones = dom.cones;
+    s->ncones = dom.ncones;
+    s->ph.nphantom_faces = dom.nphantom_faces;
+    s->ph.weak_vertices = dom.weak_vertices;
+    s->info.cone_metric_residual = dom.cone_residual;
+    s->info.cone_angle_error = dom.cone_angle_error;
+    s->info.cone_metric_iterations = dom.cone_iterations;
+    osdm_status st = OSDM_OK;
+    if (!dom.parent) { /* (the parser gives all three or none) */
+        free(dom.bary);
+        free(dom.vedge);
+    } else {
+        s->ref.nv_in = s->m->nv;
+        s->ref.nf_in = s->m->nf;
+        s->ref.nv = dom.nv_base;
+        s->ref.nf = dom.nf_base;
+        s->ref.parent = dom.parent;
+        s->ref.bary = dom.bary;
+        s->ref.vedge = dom.vedge;
+        /* the refined mesh: the domain mesh's first faces, cut copies back to their vertices */
+        int *tri = malloc(sizeof(int) * 3 * (size_t)dom.nf_base);
+        if (!tri) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            goto fail;
+        }
+        for (int i = 0; i < 3 * dom.nf_base; ++i) {
+            const int v = s->dm->tri[i];
+            tri[i] = v < dom.nv_base ? v : s->copy_of[v - dom.nv_base];
+        }
+        osdm_mesh_desc d = {dom.nv_base, s->dm->pos, dom.nf_base, NULL, tri};
+        st = osdm_mesh_create(&d, &s->rm, err);
+        if (!st && (s->rm->nreoriented || memcmp(s->rm->tri, tri, sizeof(int) * 3 * (size_t)dom.nf_base)))
+            st = osdm_fail(err, OSDM_ERR_PARSE, "saved spline corrupted: its refined mesh");
+        free(tri);
+        if (st) goto fail;
+        s->base = s->rm;
+    }
     double t0 = now_s();
     osdm_patch_options po = {s->chart_faces, threads};
-    st = has_table ? osdm_patch_table_create_saved(s->m, &s->at, &s->kn, &s->cn, &po, &table, &s->pt, err)
-                   : osdm_patch_table_create(s->m, &s->at, &s->kn, &s->cn, &po, &s->pt, err);
+    st = has_table ? osdm_patch_table_create_saved(s->dm, &s->at, &s->kn, &s->cn, &po, &table, &s->pt, err)
+                   : osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err);
     osdm_patch_saved_free(&table);
     if (st) goto fail;
+    if ((st = osdm_poles_create(s->base, s->dm, &s->at, &s->pt, s->pole_vertex, s->npoles, &s->poles, NULL, err)))
+        goto fail;
+    if (s->rm && ((st = osdm_facemap_create(&s->ref, &s->fm, err)) || (st = build_face_lists(s, err)))) goto fail;
     double t1 = now_s();
     if ((st = finish_figures(s, err))) goto fail;
     osdm_spline_info *in = &s->info;
@@ -1022,7 +1075,29 @@ fail:
 
 const osdm_mesh *osdm_spline_input_mesh(const osdm_spline *s) { return s->m; }
 
-int osdm_spline_has_cone_parts(const osdm_spline *s) { return s->ph.dm != NULL || !s->at.translation_only; }
+void osdm_spline_get_domain(const osdm_spline *s, osdm_spline_domain *d)
+{
+    memset(d, 0, sizeof *d);
+    d->input = s->dm != s->m ? (osdm_mesh *)s->m : NULL;
+    d->nv_base = s->base->nv;
+    d->nf_base = s->base->nf;
+    d->nv_cut = s->cut ? s->cut->nv : (s->copy_of ? s->base->nv + s->ncopies : s->base->nv);
+    if (s->base != s->m) {
+        d->parent = s->ref.parent;
+        d->bary = s->ref.bary;
+        d->vedge = s->ref.vedge;
+    }
+    d->copy_of = s->copy_of;
+    d->nphantom_faces = s->ph.nphantom_faces;
+    d->weak_vertices = s->ph.weak_vertices;
+    d->npoles = s->npoles;
+    d->pole_vertex = s->pole_vertex;
+    d->ncones = s->ncones;
+    d->cones = s->cones;
+    d->cone_residual = s->info.cone_metric_residual;
+    d->cone_angle_error = s->info.cone_angle_error;
+    d->cone_iterations = s->info.cone_metric_iterations;
+}
 
 osdm_spline_options osdm_spline_used_options(const osdm_spline *s)
 {

@@ -22,7 +22,7 @@ _Static_assert(sizeof(double) == 8, "the saved-spline format stores double as bi
 
 #define IO_BYTE_ORDER 0x01020304u
 #define IO_PROBE (-1.5)
-#define IO_SECTIONS 7
+#define IO_SECTIONS 8
 #define IO_STATS_BYTES 88
 
 static const char io_magic[OSDM_SPLINE_MAGIC_SIZE] = {'O', 'S', 'D', 'M', '-', 'S', 'P', 'L'};
@@ -57,6 +57,13 @@ void osdm_spline_parts_free(osdm_spline_parts *p)
     osdm_atlas_free(&p->at);
     osdm_holomorphic_free(&p->h);
     if (p->owns_mesh) osdm_mesh_destroy(p->mesh);
+    if (p->dom.owns_input) osdm_mesh_destroy(p->dom.input);
+    free(p->dom.parent);
+    free(p->dom.bary);
+    free(p->dom.vedge);
+    free(p->dom.copy_of);
+    free(p->dom.pole_vertex);
+    free(p->dom.cones);
     memset(p, 0, sizeof *p);
 }
 
@@ -119,10 +126,6 @@ osdm_status osdm_spline_save(const osdm_spline *s, void **buf, size_t *size, osd
     if (!s || !buf || !size) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "save spline: NULL argument");
     *buf = NULL;
     *size = 0;
-    if (osdm_spline_has_cone_parts(s))
-        return osdm_fail(err, OSDM_ERR_UNSUPPORTED,
-                         "save spline: splines on the cone-metric atlas (genus >= 2 with --atlas cone, boundaries) "
-                         "cannot be saved yet");
     const osdm_mesh *m = osdm_spline_mesh(s);
     const osdm_holomorphic *h = osdm_spline_holomorphic(s);
     const osdm_atlas *a = osdm_spline_atlas(s);
@@ -186,10 +189,12 @@ osdm_status osdm_spline_save(const osdm_spline *s, void **buf, size_t *size, osd
         put_i32(&w, h->sing[i].order);
         put_i32(&w, h->sing[i].component);
     }
-    if (h->vertex_order) put(&w, h->vertex_order, sizeof(int) * (size_t)nv);
-    else for (int v = 0; v < nv; ++v) put_i32(&w, 0);
-    if (h->face_flipped) put(&w, h->face_flipped, (size_t)nf);
-    else for (int t = 0; t < nf; ++t) put(&w, "", 1);
+    /* (the form lives on the input mesh: the domain's extra vertices and faces get 0) */
+    osdm_spline_domain dom;
+    osdm_spline_get_domain(s, &dom);
+    const osdm_mesh *in = dom.input ? dom.input : m;
+    for (int v = 0; v < nv; ++v) put_i32(&w, h->vertex_order && v < in->nv ? h->vertex_order[v] : 0);
+    for (int t = 0; t < nf; ++t) put(&w, h->face_flipped && t < in->nf && h->face_flipped[t] ? "\1" : "", 1);
     section_end(&w, at);
 
     at = section_begin(&w, "ATLS");
@@ -254,6 +259,37 @@ osdm_status osdm_spline_save(const osdm_spline *s, void **buf, size_t *size, osd
     }
     for (int i = 0; i < t->nfills; ++i)
         put(&w, t->fill_coef + t->fill[i].coef_off, sizeof(double) * OSDM_FILL_NMONO * (size_t)t->fill[i].ncp);
+    section_end(&w, at);
+
+    at = section_begin(&w, "DOMN");
+    {
+        const int nvi = in->nv, nfi = in->nf, refined = dom.parent != NULL;
+        int iv[16] = {dom.input != NULL, nvi, nfi, in->npoly, in->nreoriented, in->pos != NULL, dom.nv_base,
+                      dom.nf_base, dom.nv_cut, refined, dom.nphantom_faces, dom.weak_vertices, dom.npoles,
+                      dom.ncones, dom.cone_iterations, 0};
+        put(&w, iv, sizeof iv);
+        put_f64(&w, dom.cone_residual);
+        put_f64(&w, dom.cone_angle_error);
+        if (dom.input) {
+            if (in->pos) put(&w, in->pos, sizeof(double) * 3 * (size_t)nvi);
+            put(&w, in->tri, sizeof(int) * 3 * (size_t)nfi);
+            put(&w, in->tri_poly, sizeof(int) * (size_t)nfi);
+        }
+        if (refined) {
+            put(&w, dom.parent, sizeof(int) * (size_t)dom.nf_base);
+            put(&w, dom.bary, sizeof(double) * 9 * (size_t)dom.nf_base);
+            put(&w, dom.vedge, sizeof(int) * 2 * (size_t)(dom.nv_base - nvi));
+        }
+        if (dom.nv_cut > dom.nv_base) put(&w, dom.copy_of, sizeof(int) * (size_t)(dom.nv_cut - dom.nv_base));
+        put(&w, dom.pole_vertex, sizeof(int) * (size_t)dom.npoles);
+        for (int i = 0; i < dom.ncones; ++i) {
+            put_i32(&w, dom.cones[i].vertex);
+            put_i32(&w, dom.cones[i].order);
+            put_i32(&w, dom.cones[i].component);
+            put_i32(&w, 0);
+            put_f64(&w, dom.cones[i].cone_angle);
+        }
+    }
     section_end(&w, at);
 
     if (w.oom) {
@@ -456,7 +492,7 @@ static osdm_status read_opts(rbuf *r, osdm_spline_parts *o, osdm_error *err)
     get_i32(&b, &res);
     get(&b, &o->knot_fraction, 8);
     if (o->degree < 1 || o->degree > OSDM_DMS_MAX_DEGREE) return CORRUPT("degree %d", o->degree);
-    if (o->atlas_kind != OSDM_ATLAS_AUTO && o->atlas_kind != OSDM_ATLAS_HOLOMORPHIC)
+    if (o->atlas_kind != OSDM_ATLAS_AUTO && o->atlas_kind != OSDM_ATLAS_HOLOMORPHIC && o->atlas_kind != OSDM_ATLAS_CONE)
         return CORRUPT("atlas kind %d", o->atlas_kind);
     if (o->chart_faces < 1) return CORRUPT("chart faces %d", o->chart_faces);
     if (res) return CORRUPT("OPTS reserved field not 0");
@@ -836,6 +872,139 @@ static osdm_status read_table(rbuf *r, osdm_spline_parts *o, osdm_error *err)
     return OSDM_OK;
 }
 
+/* A mesh from saved arrays, checked as read_mesh does (consistently oriented, input faces
+ * in order); NULL and err filled when they do not make one. */
+static osdm_mesh *mesh_from(int nv, const double *pos, int nf, const int *tri, const int *poly, int npoly, int nre,
+                            osdm_status *st, osdm_error *err)
+{
+    if (poly[0] != 0 || poly[nf - 1] != npoly - 1) {
+        *st = CORRUPT("input faces of the triangles");
+        return NULL;
+    }
+    for (int t = 1; t < nf; ++t)
+        if (poly[t] != poly[t - 1] && poly[t] != poly[t - 1] + 1) {
+            *st = CORRUPT("input face of triangle %d", t);
+            return NULL;
+        }
+    osdm_mesh_desc d = {nv, pos, nf, NULL, tri};
+    osdm_mesh *m = NULL;
+    if ((*st = osdm_mesh_create(&d, &m, err))) {
+        char msg[OSDM_ERROR_MESSAGE_SIZE];
+        snprintf(msg, sizeof msg, "%s", err ? err->message : "");
+        *st = CORRUPT("its mesh is invalid: %s", msg);
+        return NULL;
+    }
+    if (m->nreoriented || memcmp(m->tri, tri, sizeof(int) * 3 * (size_t)nf)) {
+        osdm_mesh_destroy(m);
+        *st = CORRUPT("its triangles are not consistently oriented");
+        return NULL;
+    }
+    memcpy(m->tri_poly, poly, sizeof(int) * (size_t)nf);
+    m->npoly = npoly;
+    m->nreoriented = nre;
+    return m;
+}
+
+static osdm_status read_domain(rbuf *r, osdm_spline_parts *o, osdm_error *err)
+{
+    const osdm_mesh *m = o->mesh;
+    int c[16];
+    if (!peek_counts(r, 0, c, sizeof c)) return CORRUPT("section DOMN missing");
+    const int has_input = c[0], nvi = c[1], nfi = c[2], npoly = c[3], nre = c[4], has_pos = c[5];
+    const int nvb = c[6], nfb = c[7], nvc = c[8], refined = c[9], npoles = c[12], ncones = c[13];
+    osdm_spline_domain *d = &o->dom;
+    if ((has_input != 0 && has_input != 1) || (has_pos != 0 && has_pos != 1) || (refined != 0 && refined != 1) ||
+        nvi < 1 || nvi > m->nv || nfi < 1 || nfi > m->nf || npoly < 1 || npoly > nfi || nre < 0 || nre > nfi ||
+        nvb < nvi || nvb > m->nv || nfb < nfi || nfb > m->nf || nvc < nvb || nvc > m->nv ||
+        refined != (nvb > nvi || nfb > nfi) || (!has_input && (nvi != m->nv || nfi != m->nf)) || c[10] < 0 ||
+        c[10] > m->nf || c[11] < 0 || c[11] > m->nv || npoles < 0 || npoles > nvb || ncones < 0 || ncones > nvb ||
+        c[14] < 0 || c[15] || (has_pos && !m->pos))
+        return CORRUPT("domain counts");
+    const uint64_t want = 80 + (has_input ? (has_pos ? 24 * (uint64_t)nvi : 0) + 16 * (uint64_t)nfi : 0) +
+                          (refined ? 76 * (uint64_t)nfb + 8 * (uint64_t)(nvb - nvi) : 0) + 4 * (uint64_t)(nvc - nvb) +
+                          4 * (uint64_t)npoles + 24 * (uint64_t)ncones;
+    rbuf b;
+    osdm_status st = section(r, "DOMN", want, &b, err);
+    if (st) return st;
+    b.at = 64;
+    get(&b, &d->cone_residual, 8);
+    get(&b, &d->cone_angle_error, 8);
+    d->nv_base = nvb;
+    d->nf_base = nfb;
+    d->nv_cut = nvc;
+    d->nphantom_faces = c[10];
+    d->weak_vertices = c[11];
+    d->cone_iterations = c[14];
+    if (!isfinite(d->cone_residual) || !isfinite(d->cone_angle_error)) return CORRUPT("domain figures");
+    if (has_input) {
+        double *pos = has_pos ? alloc(3 * (size_t)nvi, sizeof(double)) : NULL;
+        int *tri = alloc(3 * (size_t)nfi, sizeof(int)), *poly = alloc((size_t)nfi, sizeof(int));
+        if ((has_pos && !pos) || !tri || !poly) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        if (!st) {
+            if (pos) get(&b, pos, 24 * (size_t)nvi);
+            get(&b, tri, 12 * (size_t)nfi);
+            get(&b, poly, 4 * (size_t)nfi);
+            d->input = mesh_from(nvi, pos, nfi, tri, poly, npoly, nre, &st, err);
+            d->owns_input = 1;
+        }
+        free(pos);
+        free(tri);
+        free(poly);
+        if (st) return st;
+    }
+    if (refined) {
+        d->parent = alloc((size_t)nfb, sizeof(int));
+        d->bary = alloc(9 * (size_t)nfb, sizeof(double));
+        d->vedge = alloc(2 * (size_t)(nvb - nvi) + 1, sizeof(int));
+        if (!d->parent || !d->bary || !d->vedge) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        get(&b, d->parent, 4 * (size_t)nfb);
+        get(&b, d->bary, 72 * (size_t)nfb);
+        get(&b, d->vedge, 8 * (size_t)(nvb - nvi));
+        for (int t = 0; t < nfb; ++t)
+            if (d->parent[t] < 0 || d->parent[t] >= nfi || (t < nfi && d->parent[t] != t))
+                return CORRUPT("parent of refined face %d", t);
+        if (!all_finite(d->bary, 9 * (size_t)nfb)) return CORRUPT("refined faces' corners");
+        for (int t = 0; t < nfb; ++t)
+            for (int k = 0; k < 3; ++k) {
+                const double *l = d->bary + 9 * t + 3 * k;
+                if (fabs(l[0] + l[1] + l[2] - 1) > 1e-9 || l[0] < -1e-12 || l[1] < -1e-12 || l[2] < -1e-12)
+                    return CORRUPT("corner %d of refined face %d", k, t);
+            }
+        for (int v = nvi; v < nvb; ++v) /* each new vertex halves an edge between earlier ones */
+            for (int e = 0; e < 2; ++e)
+                if (d->vedge[2 * (v - nvi) + e] < 0 || d->vedge[2 * (v - nvi) + e] >= v)
+                    return CORRUPT("edge of refined vertex %d", v);
+    }
+    if (nvc > nvb) {
+        d->copy_of = alloc((size_t)(nvc - nvb), sizeof(int));
+        if (!d->copy_of) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        get(&b, d->copy_of, 4 * (size_t)(nvc - nvb));
+        for (int i = 0; i < nvc - nvb; ++i)
+            if (d->copy_of[i] < 0 || d->copy_of[i] >= nvb) return CORRUPT("copy %d of a cut star", i);
+    }
+    d->pole_vertex = alloc((size_t)npoles + 1, sizeof(int));
+    d->cones = calloc((size_t)ncones + 1, sizeof *d->cones);
+    if (!d->pole_vertex || !d->cones) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    get(&b, d->pole_vertex, 4 * (size_t)npoles);
+    d->npoles = npoles;
+    for (int i = 0; i < npoles; ++i)
+        if (d->pole_vertex[i] < 0 || d->pole_vertex[i] >= nvb) return CORRUPT("pole %d", i);
+    for (int i = 0; i < ncones; ++i) {
+        int res = 0;
+        osdm_spline_singular_point *z = &d->cones[i];
+        get_i32(&b, &z->vertex);
+        get_i32(&b, &z->order);
+        get_i32(&b, &z->component);
+        get_i32(&b, &res);
+        get(&b, &z->cone_angle, 8);
+        if (z->vertex < 0 || z->vertex >= nvb || z->order < -2 || z->order > 4 * nvb || z->component < 0 || res ||
+            !isfinite(z->cone_angle))
+            return CORRUPT("singular point %d", i);
+    }
+    d->ncones = ncones;
+    return OSDM_OK;
+}
+
 osdm_status osdm_spline_parse(const void *buf, size_t size, const osdm_read_limits *limits, osdm_spline_parts *out,
                               osdm_error *err)
 {
@@ -848,7 +1017,7 @@ osdm_status osdm_spline_parse(const void *buf, size_t size, const osdm_read_limi
     rbuf r = {p + OSDM_SPLINE_HEADER_SIZE, size - OSDM_SPLINE_HEADER_SIZE, 0};
     if ((st = read_opts(&r, out, err)) || (st = read_mesh(&r, limits, out, err)) || (st = read_form(&r, out, err)) ||
         (st = read_atlas(&r, out, err)) || (st = read_knots(&r, out, err)) || (st = read_controlnet(&r, out, err)) ||
-        (st = read_table(&r, out, err))) {
+        (st = read_table(&r, out, err)) || (st = read_domain(&r, out, err))) {
         osdm_spline_parts_free(out);
         return st;
     }

@@ -18,11 +18,37 @@
 #include "osdm/osdm_io.h"
 #include "patch.h"
 
+/* What the domain adds to the input (section DOMN of a saved spline): the input mesh when
+ * the domain mesh differs from it (phantom strip, refinement, cut stars), the refinement
+ * (nv_base, nf_base: its sizes; parent, bary, vedge as in refine.h), the copies of cut
+ * stars' vertices (nv_cut - nv_base of them), the phantom strip's figures, the poles'
+ * vertices, and the cone-metric atlas's singular points and figures. In parts the arrays
+ * and the input mesh are owned; osdm_spline_get_domain lends a spline's. */
+typedef struct osdm_spline_domain {
+    osdm_mesh *input;       /* NULL: the domain mesh is the input */
+    int owns_input;         /* parts: the spline will own input (else borrowed: must outlive it) */
+    int nv_base, nf_base, nv_cut;
+    int *parent;            /* nf_base (when refined, else NULL) */
+    double *bary;           /* 9 nf_base */
+    int *vedge;             /* 2 (nv_base - input vertices) */
+    int *copy_of;           /* nv_cut - nv_base */
+    int nphantom_faces, weak_vertices;
+    int npoles;
+    int *pole_vertex;       /* npoles */
+    int ncones;
+    osdm_spline_singular_point *cones; /* ncones */
+    double cone_residual, cone_angle_error;
+    int cone_iterations;
+} osdm_spline_domain;
+
+/* A spline's domain extras, borrowed (read only; valid while the spline lives). */
+void osdm_spline_get_domain(const osdm_spline *s, osdm_spline_domain *d);
+
 typedef struct osdm_spline_parts {
     osdm_mesh *mesh;        /* owned by the spline when owns_mesh, else borrowed (must outlive it) */
     int owns_mesh;
     int degree;
-    int atlas_kind;         /* osdm_atlas_kind the spline was asked for (AUTO or HOLOMORPHIC) */
+    int atlas_kind;         /* osdm_atlas_kind the spline was asked for */
     int chart_faces;        /* effective faces per chart (> 0) */
     double knot_fraction;
     osdm_holomorphic h;
@@ -31,6 +57,7 @@ typedef struct osdm_spline_parts {
     osdm_controlnet cn;
     int has_table;          /* 1: table holds the saved patch-table figures (arrays owned by the parts) */
     osdm_patch_saved table;
+    osdm_spline_domain dom; /* owned */
 } osdm_spline_parts;
 
 /* Frees whatever the parts own (the mesh only when owns_mesh) and zeroes them. */
@@ -53,10 +80,6 @@ osdm_status osdm_spline_assemble(osdm_spline_parts *parts, int threads, osdm_spl
 /* The input mesh (osdm_spline_mesh is the domain mesh: the input with phantom faces,
  * refinements, cut stars, when the spline has them). */
 const osdm_mesh *osdm_spline_input_mesh(const osdm_spline *s);
-
-/* 1 if the spline has parts a saved spline cannot hold yet (a cone-metric atlas,
- * a phantom strip): osdm_spline_save refuses it. */
-int osdm_spline_has_cone_parts(const osdm_spline *s);
 
 /* The options the spline was built with: degree, atlas, knot_fraction and the effective
  * chart_faces (threads 0, no coefficients: the chosen ones are in the holomorphic form). */

@@ -5,7 +5,7 @@
 # input), eight.off's (fill patches, from the saved fill coefficients) too; re-building a
 # saved file gives the same bytes; options that shape the spline must agree with the saved
 # ones; a corrupted (in any section, the last one, PTBL, included), truncated (within PTBL
-# as well) or wrong-version (3, and 1: the format before PTBL) file fails with exit status
+# as well) or wrong-version (4; 2, the format before DOMN; 1, before PTBL) file fails with exit status
 # 2 and one line on stderr.
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
 OSDM=$1
@@ -152,10 +152,13 @@ refused
 head -c $((size - 40)) "$T/torus.spline" >"$T/bad"
 W="truncated"
 refused
-replace "$T/torus.spline" 8 3
-W="format version 3"
+replace "$T/torus.spline" 8 4
+W="format version 4"
+refused
+replace "$T/torus.spline" 8 2
+W="format version 2: this build reads version 3"
 refused
 replace "$T/torus.spline" 8 1
-W="format version 1: this build reads version 2"
+W="format version 1: this build reads version 3"
 refused
 exit 0

@@ -30,12 +30,13 @@ typedef struct saved_case {
     size_t size;
 } saved_case;
 
-static saved_case torus, eight;
+static saved_case torus, eight, face, knight;
 
 static osdm_mesh *load_off(const char *name)
 {
     char path[1024];
-    snprintf(path, sizeof path, "%s%s", DATA_DIR, name);
+    if (name[0] == '/') snprintf(path, sizeof path, "%s", name);
+    else snprintf(path, sizeof path, "%s%s", DATA_DIR, name);
     osdm_mesh_arrays a;
     osdm_error err = {OSDM_OK, ""};
     if (osdm_read_off(path, NULL, &a, &err)) {
@@ -72,7 +73,11 @@ static void free_case(saved_case *c)
 static int setup(void **state)
 {
     (void)state;
-    return make_case(&torus, "torus.off") || make_case(&eight, "eight.off") ? -1 : 0;
+    return make_case(&torus, "torus.off") || make_case(&eight, "eight.off") ||
+                   make_case(&face, OSDM_SHARED_MESHES "/face.off") ||
+                   make_case(&knight, OSDM_SHARED_MESHES "/decimated-knight.off")
+               ? -1
+               : 0;
 }
 
 static int teardown(void **state)
@@ -80,10 +85,12 @@ static int teardown(void **state)
     (void)state;
     free_case(&torus);
     free_case(&eight);
+    free_case(&face);
+    free_case(&knight);
     return 0;
 }
 
-#define NSEC 7 /* sections of the format (osdm_spline_io.h) */
+#define NSEC 8 /* sections of the format (osdm_spline_io.h) */
 
 static void assert_one_line(const osdm_error *err)
 {
@@ -266,6 +273,25 @@ static void test_round_trip_eight(void **state)
     const osdm_patch_table *pt = osdm_spline_patch_table(eight.s);
     assert_true(pt->nfills >= 2 && pt->nfillpatches > 10);
     round_trip(&eight, 0, NULL);
+}
+
+static void test_round_trip_boundary(void **state)
+{
+    (void)state;
+    /* a phantom strip: the domain mesh is the input plus phantom faces */
+    osdm_spline_info in;
+    osdm_spline_get_info(face.s, &in);
+    assert_true(in.phantom_faces > 0 && in.cone_components == 1);
+    round_trip(&face, 0, NULL);
+}
+
+static void test_round_trip_genus0(void **state)
+{
+    (void)state;
+    /* a pole: refined domain (its star split 1-to-4), cut star, phantom strip, fill */
+    assert_int_equal(osdm_spline_num_singular_points(knight.s), 1);
+    assert_int_equal(osdm_spline_singular_point_at(knight.s, 0).order, -2);
+    round_trip(&knight, 0, NULL);
 }
 
 /* Charts compile on first use: none at load, none for points in face cores, the face's own
@@ -543,17 +569,21 @@ static void test_magic_and_version(void **state)
     assert_true(osdm_spline_is_saved(c->buf, c->size));
     assert_int_equal(try_load("OFF\n3 1 0\n", 10, &err), OSDM_ERR_PARSE);
     assert_string_equal(err.message, "not a saved spline (no OSDM-SPL magic)");
-    /* wrong version: the next one, and 1 (the format before the patch-table section) */
-    assert_int_equal(OSDM_SPLINE_FORMAT_VERSION, 2);
+    /* wrong version: the next one, 2 (before the domain section) and 1 (before the patch-table one) */
+    assert_int_equal(OSDM_SPLINE_FORMAT_VERSION, 3);
     memcpy(p, c->buf, c->size);
-    uint32_t v = 3;
+    uint32_t v = 4;
     memcpy(p + 8, &v, 4);
     assert_int_equal(try_load(p, c->size, &err), OSDM_ERR_VERSION);
-    assert_string_equal(err.message, "saved spline of format version 3: this build reads version 2");
+    assert_string_equal(err.message, "saved spline of format version 4: this build reads version 3");
+    v = 2;
+    memcpy(p + 8, &v, 4);
+    assert_int_equal(try_load(p, c->size, &err), OSDM_ERR_VERSION);
+    assert_string_equal(err.message, "saved spline of format version 2: this build reads version 3");
     v = 1;
     memcpy(p + 8, &v, 4);
     assert_int_equal(try_load(p, c->size, &err), OSDM_ERR_VERSION);
-    assert_string_equal(err.message, "saved spline of format version 1: this build reads version 2");
+    assert_string_equal(err.message, "saved spline of format version 1: this build reads version 3");
     /* the other byte order */
     memcpy(p, c->buf, c->size);
     for (int k = 0; k < 2; ++k) {
@@ -562,7 +592,7 @@ static void test_magic_and_version(void **state)
         t = f[1], f[1] = f[2], f[2] = t;
     }
     assert_int_equal(try_load(p, c->size, &err), OSDM_ERR_VERSION);
-    assert_non_null(strstr(err.message, "other byte order (format version 2)"));
+    assert_non_null(strstr(err.message, "other byte order (format version 3)"));
     /* other type sizes */
     memcpy(p, c->buf, c->size);
     p[16] = 8;
@@ -760,7 +790,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_torus), cmocka_unit_test(test_round_trip_eight),
-        cmocka_unit_test(test_round_trip_polygons), cmocka_unit_test(test_lazy_charts),
+        cmocka_unit_test(test_round_trip_polygons), cmocka_unit_test(test_round_trip_boundary),
+        cmocka_unit_test(test_round_trip_genus0),   cmocka_unit_test(test_lazy_charts),
         cmocka_unit_test(test_truncated),        cmocka_unit_test(test_flipped_bytes),
         cmocka_unit_test(test_magic_and_version), cmocka_unit_test(test_validation),
         cmocka_unit_test(test_files),

@@ -40,15 +40,21 @@ osdm_status cli_load_saved(const char *path, const osdm_read_limits *limits, osd
     if (st) return st;
     static int registered;
     if (!registered) registered = !atexit(saved_free);
-    saved.owns_mesh = 0; /* the caller destroys the mesh, after the spline */
+    /* the caller destroys the mesh it is given, after the spline: the input mesh (the domain's
+     * when the spline has no domain extras) */
+    if (saved.dom.input) saved.dom.owns_input = 0;
+    else saved.owns_mesh = 0;
     saved_held = 1;
     saved_path = path;
-    *out = saved.mesh;
+    *out = saved.dom.input ? saved.dom.input : saved.mesh;
     if (read_s) *read_s = cli_now() - t0;
     return OSDM_OK;
 }
 
-int cli_saved_mesh(const osdm_mesh *m) { return saved_held && m && m == saved.mesh; }
+int cli_saved_mesh(const osdm_mesh *m)
+{
+    return saved_held && m && m == (saved.dom.input ? saved.dom.input : saved.mesh);
+}
 
 /* Options that shape the spline must agree with the saved ones (or be left out). */
 static osdm_status check_options(const cli_options *o, osdm_error *err)
@@ -61,9 +67,10 @@ static osdm_status check_options(const cli_options *o, osdm_error *err)
     } else if (o->knot_fraction > 0 && o->knot_fraction != saved.knot_fraction) {
         what = "--knot-fraction";
         snprintf(given, sizeof given, "%g", o->knot_fraction);
-    } else if (o->atlas && !strcmp(o->atlas, "cone")) {
+    } else if (o->atlas && strcmp(o->atlas, "auto") &&
+               (!strcmp(o->atlas, "cone") ? OSDM_ATLAS_CONE : OSDM_ATLAS_HOLOMORPHIC) != saved.atlas_kind) {
         what = "--atlas";
-        snprintf(given, sizeof given, "cone");
+        snprintf(given, sizeof given, "%s", o->atlas);
     } else if (o->num_form_coefficients > 0) {
         int same = o->num_form_coefficients == saved.h.ncoef;
         for (int i = 0; same && i < saved.h.ncoef; ++i) same = o->form_coefficients[i] == saved.h.coefficients[i];

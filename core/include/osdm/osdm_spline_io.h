@@ -34,7 +34,8 @@
  * are 0 except seconds_patches, the patch table built by the load.
  *
  * ---------------------------------------------------------------------------
- * File format, version 2 (OSDM_SPLINE_FORMAT_VERSION; version 1 had no PTBL section)
+ * File format, version 3 (OSDM_SPLINE_FORMAT_VERSION; version 2 had no DOMN section,
+ * version 1 no PTBL either)
  *
  * Integers (i32: int32, u8/u16/u32/u64: unsigned) and doubles (f64: IEEE 754
  * binary64) are stored in the byte order of the machine that wrote the file;
@@ -45,7 +46,7 @@
  * Header, 64 bytes:
  *   off  size  field
  *     0     8  magic          the bytes 'O' 'S' 'D' 'M' '-' 'S' 'P' 'L' (OSDM_SPLINE_MAGIC)
- *     8     4  u32 version    2
+ *     8     4  u32 version    3
  *    12     4  u32 byte_order 0x01020304 as the writer stores it (reads back as 0x04030201 swapped)
  *    16     1  u8  int_size   sizeof(int) = 4
  *    17     1  u8  double_size sizeof(double) = 8
@@ -53,20 +54,20 @@
  *    20     4  u32 header_size 64
  *    24     8  f64 probe      -1.5 (checks the floating-point format)
  *    32     8  u64 payload_size bytes after the header: the file is exactly 64 + payload_size bytes
- *    40     4  u32 section_count 7
+ *    40     4  u32 section_count 8
  *    44     4  u32 flags      0
  *    48     8  u64 checksum   FNV-1a 64 (offset basis 0xcbf29ce484222325, prime 0x100000001b3)
  *                             over the payload bytes, one byte at a time
  *    56     8  u64 reserved   0
  *
- * Payload: seven sections in this order, each a 16-byte section header
+ * Payload: eight sections in this order, each a 16-byte section header
  *     u32 tag (four ASCII bytes, in file order), u32 reserved (0), u64 size (bytes of the body)
  * followed by its body, whose size must be exactly the one the counts below give.
  * nv = number of vertices, nf = number of triangles (from MESH), n = degree (from OPTS).
  *
  *   "OPTS"  the options the spline was built with (24 bytes)
  *       i32 degree         1 .. 8 (2 or 3 in practice)
- *       i32 atlas          osdm_atlas_kind asked for: 0 auto, 1 holomorphic
+ *       i32 atlas          osdm_atlas_kind asked for: 0 auto, 1 holomorphic, 2 cone
  *       i32 chart_faces    effective faces per shared development (> 0), as the patch table is rebuilt
  *       i32 reserved       0
  *       f64 knot_fraction  in (0, 0.5)
@@ -134,14 +135,38 @@
  *     number of charts with these face counts, and the same fills (cone, ncp, in order);
  *     A chart's graph, when it compiles, must have exactly these nodes and bytes (the
  *     evaluation that compiles it fails otherwise, see above).
+ *   "DOMN"  what the domain adds to the input (80 + [24 nvi] + [16 nfi] + [76 nfb + 8 (nvb - nvi)]
+ *           + 4 (nvc - nvb) + 4 npoles + 24 ncones bytes). MESH, ATLS, KNOT, CNET and PTBL above
+ *           describe the domain mesh: the input with its phantom strip (core/phantom.h), its
+ *           refinement (core/refine.h) and its poles' cut stars (core/pole.h); CNET's stencils
+ *           are over the input's vertices. 16 i32, then 2 f64:
+ *       i32 has_input      1: the input mesh follows (the domain mesh differs from it), else 0
+ *                          (then nvi, nfi are MESH's nv, nf)
+ *       i32 nvi, nfi, npoly, nreoriented, has_positions   the input mesh's counts (as MESH's)
+ *       i32 nvb, nfb       the refined mesh's vertices and triangles (nvi <= nvb <= nv, nfi <= nfb <= nf)
+ *       i32 nvc            vertices up to the cut stars' copies (nvb <= nvc <= nv)
+ *       i32 refined        1 iff nvb > nvi or nfb > nfi
+ *       i32 phantom_faces, weak_vertices   the phantom strip's figures
+ *       i32 npoles, ncones                 genus-0 poles; singular points of the cone-metric atlas
+ *       i32 newton_steps   of the flat metric;  i32 reserved 0
+ *       f64 angle_residual, cone_angle_error   of the flat metric
+ *       [has_input] f64 positions[3 nvi] (if has_positions), i32 tri[3 nfi], i32 tri_face[nfi]
+ *       [refined]   i32 parent[nfb] (input triangle of each refined one; t itself for t < nfi),
+ *                   f64 bary[9 nfb] (its corners' barycentric coordinates in the parent: rows in
+ *                   [0, 1] summing to 1), i32 edge[2 (nvb - nvi)] (the ends of the edge each new
+ *                   vertex halves, both earlier vertices)
+ *       i32 copy_of[nvc - nvb]   the refined vertex each cut-star copy stands for
+ *       i32 pole[npoles]         the poles' vertices (refined ids)
+ *       ncones records, 24 bytes each: i32 vertex (refined id), i32 order (>= -2), i32 component,
+ *           i32 reserved 0, f64 cone_angle
  *
  * Loading checks, in this order, each failure one line in err->message:
  *   fewer than 8 bytes or other first bytes    OSDM_ERR_PARSE    "not a saved spline (no OSDM-SPL magic)"
  *                                                                 (or "saved spline truncated: ..." when the
  *                                                                 bytes present are a prefix of the magic)
  *   shorter than the header                     OSDM_ERR_PARSE    "saved spline truncated: N bytes, ..."
- *   version other than 2                        OSDM_ERR_VERSION  "saved spline of format version V: this
- *                                                                 build reads version 2"
+ *   version other than 3                        OSDM_ERR_VERSION  "saved spline of format version V: this
+ *                                                                 build reads version 3"
  *   other byte order, type sizes or doubles     OSDM_ERR_VERSION  "saved spline written on a machine of ..."
  *   any other header field not as above        OSDM_ERR_PARSE    "saved spline header corrupted: ..."
  *   file size not 64 + payload_size             OSDM_ERR_PARSE    "saved spline truncated: ..." / "... bytes
@@ -173,7 +198,7 @@ extern "C" {
 
 #define OSDM_SPLINE_MAGIC "OSDM-SPL"      /* the first 8 bytes of a saved spline */
 #define OSDM_SPLINE_MAGIC_SIZE 8
-#define OSDM_SPLINE_FORMAT_VERSION 2
+#define OSDM_SPLINE_FORMAT_VERSION 3
 #define OSDM_SPLINE_HEADER_SIZE 64
 
 /* The saved form of s in a new buffer (*buf, *size bytes; release it with
