@@ -9,25 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dms_internal.h"
 #include "error.h"
 #include "simplex.h"
-
-/* One simplex spline M(u|S) of the graph, split in the part every visit reads
- * (32 bytes: the box test and the links) and the part only evaluated nodes read. */
-typedef struct dms_node {
-    float bb[4];     /* xmin, xmax, ymin, ymax of S, rounded outwards */
-    int child[3];    /* k > 0: node of S \ w_j */
-    int k;           /* degree, -1 for a node that is identically 0 */
-} dms_node;
-
-typedef struct dms_coef {
-    double p[OSDM_SIMPLEX_NCOEF]; /* k > 0: lambda coefficients (simplex_lambda_coefs);
-                                     k == 0: the corners, counter-clockwise, then 1 / area */
-    int hull_off;    /* k > 0: edges hull[hull_off .. hull_off + hull_n - 1] of the convex hull of S */
-    int hull_n;
-} dms_coef;
-
-#define DMS_MAX_LOCAL (3 * (OSDM_DMS_MAX_DEGREE + 1))
 
 /* Node under construction (doubles, before rounding the box). */
 typedef struct build_rec {
@@ -37,28 +21,6 @@ typedef struct build_rec {
     double hull[3 * DMS_MAX_LOCAL]; /* (nx, ny, c): outward unit normal, n . u <= c inside */
     int nhull;
 } build_rec;
-
-struct osdm_dms_domain {
-    int n, nv, nf, ncoef;
-    double *verts;   /* 2 nv */
-    int *faces;      /* 3 nf */
-    double *knots;   /* 2 nv (n+1): all t_{v,j}, j = 0..n */
-    int nnodes;
-    dms_node *nodes;
-    dms_coef *coefs;
-    double *hull;    /* 3 per hull edge */
-    int nhull, hull_cap;
-    int *top;        /* nf ncoef: node of V^I_beta */
-    double *top_area;/* nf ncoef: area(Delta^I_beta) */
-    double *face_bb; /* 4 nf */
-};
-
-struct osdm_dms_workspace {
-    const osdm_dms_domain *d;
-    uint32_t cur;
-    uint32_t *stamp; /* nnodes */
-    double *val;     /* 6 nnodes */
-};
 
 /* ------------------------------------------------------------------ beta */
 
@@ -543,7 +505,8 @@ osdm_status osdm_dms_workspace_create(const osdm_dms_domain *d, osdm_dms_workspa
     ws->d = d;
     ws->stamp = calloc((size_t)d->nnodes + 1, sizeof *ws->stamp);
     ws->val = malloc(((size_t)d->nnodes + 1) * 6 * sizeof *ws->val);
-    if (!ws->stamp || !ws->val) {
+    ws->zval = calloc(((size_t)d->nnodes + 1) * 6, sizeof *ws->zval);
+    if (!ws->stamp || !ws->val || !ws->zval) {
         osdm_dms_workspace_destroy(ws);
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "dms workspace: out of memory");
     }
@@ -556,6 +519,7 @@ void osdm_dms_workspace_destroy(osdm_dms_workspace *ws)
     if (!ws) return;
     free(ws->stamp);
     free(ws->val);
+    free(ws->zval);
     free(ws);
 }
 

@@ -12,6 +12,7 @@
 #include <omp.h>
 #endif
 
+#include "dms_cells.h"
 #include "error.h"
 
 #define PT_MAXC OSDM_PATCH_MAX_COEF
@@ -21,6 +22,7 @@ struct osdm_patch_ws {
     const osdm_patch_table *t;
     osdm_dms_workspace **dws; /* ncharts, made on first use */
     double *vals;             /* max_ring * ncoef * 6 */
+    uint16_t *all;            /* max_ring * ncoef: (j << 6) | beta in order (the graph walk's list) */
 };
 
 const char *osdm_patch_reason_text(int reason)
@@ -436,6 +438,7 @@ static int push_layout(chart_layout **layouts, int *n, int *cap, chart_layout *L
 void osdm_patch_table_free(osdm_patch_table *t)
 {
     if (!t) return;
+    osdm_patch_cells_free(t);
     if (t->chart)
         for (int c = 0; c < t->ncharts; ++c) {
             free(t->chart[c].faces);
@@ -1303,6 +1306,7 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                      nb * nc * nc * sizeof(double) + (size_t)nf * (sizeof(int) + 1);
     }
     if ((st = build_fills(out, m, a, k, err))) goto done;
+    if ((st = osdm_patch_cells_build(out, nt, err))) goto done;
 done:
     if (layouts)
         for (int c = 0; c < nlayouts; ++c) layout_free(&layouts[c]);
@@ -1326,11 +1330,15 @@ osdm_status osdm_patch_ws_create(const osdm_patch_table *t, osdm_patch_ws **out,
     if (!ws) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     ws->t = t;
     ws->dws = calloc((size_t)(t->ncharts > 0 ? t->ncharts : 1), sizeof *ws->dws);
-    ws->vals = malloc(sizeof(double) * 6 * (size_t)(t->max_ring > 0 ? t->max_ring : 1) * t->ncoef);
-    if (!ws->dws || !ws->vals) {
+    const int mr = t->max_ring > 0 ? t->max_ring : 1;
+    ws->vals = malloc(sizeof(double) * 6 * (size_t)mr * t->ncoef);
+    ws->all = malloc(sizeof(uint16_t) * (size_t)mr * t->ncoef);
+    if (!ws->dws || !ws->vals || !ws->all) {
         osdm_patch_ws_destroy(ws);
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     }
+    for (int j = 0; j < mr; ++j)
+        for (int b = 0; b < t->ncoef; ++b) ws->all[j * t->ncoef + b] = (uint16_t)(j << 6 | b);
     *out = ws;
     return OSDM_OK;
 }
@@ -1342,18 +1350,42 @@ void osdm_patch_ws_destroy(osdm_patch_ws *ws)
         for (int c = 0; c < ws->t->ncharts; ++c) osdm_dms_workspace_destroy(ws->dws[c]);
     free(ws->dws);
     free(ws->vals);
+    free(ws->all);
     free(ws);
+}
+
+/* The core test of core_lo. */
+static int in_core_lo(const osdm_patch *P, double u, double v)
+{
+    return 1.0 - u - v > P->core_lo[0] && u > P->core_lo[1] && v > P->core_lo[2];
+}
+
+/* The compiled leaf of (u, v) (-1: none) and whether the fast path takes the point. */
+static int locate(const osdm_patch_table *t, int p, double u, double v, int force_full, int *leaf)
+{
+    const osdm_patch *P = &t->patch[p];
+    const struct osdm_dms_cells *C = t->cells ? t->cells[p] : NULL;
+    *leaf = C && force_full != 2 ? osdm_dms_cells_locate(C, u, v) : -1;
+    if (P->bez_off < 0) return 0;
+    if (in_core_lo(P, u, v)) return 1;
+    if (C) {
+        int l = *leaf >= 0 ? *leaf : osdm_dms_cells_locate(C, u, v);
+        return l >= 0 && osdm_dms_cells_leaf_kind(C, l) == OSDM_DMS_CELL_CORE;
+    }
+    return 0;
 }
 
 int osdm_patch_in_core(const osdm_patch_table *t, int p, double u, double v)
 {
-    const osdm_patch *P = &t->patch[p];
-    return 1.0 - u - v > P->core_lo[0] && u > P->core_lo[1] && v > P->core_lo[2];
+    int leaf;
+    return locate(t, p, u, v, 0, &leaf);
 }
 
-/* Chart-frame basis values of the ring faces at (u, v) into ws->vals. */
-static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, double u, double v, int nderiv,
-                             osdm_patch_ws *ws, osdm_error *err)
+/* Chart-frame basis values of the ring faces at (u, v) into ws->vals: the k-th of *n entries
+ * is ring face live[k] >> 6, basis live[k] & 63, values ws->vals[6 k ..]; every other one is 0.
+ * From the compiled leaf `leaf` (a program leaf) when >= 0, else from the graph walk. */
+static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, int p, int leaf, double u, double v,
+                             int nderiv, osdm_patch_ws *ws, const uint16_t **live, int *n, osdm_error *err)
 {
     const osdm_chart *ch = &t->chart[P->chart];
     if (!ws->dws[P->chart]) {
@@ -1362,6 +1394,13 @@ static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, dou
     }
     const double l0 = 1.0 - u - v;
     const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+    if (leaf >= 0 && osdm_dms_cells_leaf_kind(t->cells[p], leaf) == OSDM_DMS_CELL_PROGRAM) {
+        osdm_dms_cells_eval(ch->dom, t->cells[p], leaf, t->ring + P->ring_off, x, nderiv, ws->vals, live, n,
+                            ws->dws[P->chart]);
+        return OSDM_OK;
+    }
+    *live = ws->all;
+    *n = P->nring * t->ncoef;
     return osdm_dms_eval_faces(ch->dom, P->nring, t->ring + P->ring_off, x, nderiv, ws->vals, ws->dws[P->chart], err);
 }
 
@@ -1392,7 +1431,8 @@ static osdm_status eval_basis_spline(const osdm_patch_table *t, int p, double u,
 {
     const osdm_patch *P = &t->patch[p];
     const int nc = t->ncoef, ncv = P->ncv;
-    if (!force_full && P->bez_off >= 0 && osdm_patch_in_core(t, p, u, v)) {
+    int leaf;
+    if (locate(t, p, u, v, force_full, &leaf) && !force_full) {
         double B[6 * PT_MAXC];
         bernstein_eval(t, u, v, nderiv, B);
         const double *S = t->bezier + P->bez_off;
@@ -1409,16 +1449,17 @@ static osdm_status eval_basis_spline(const osdm_patch_table *t, int p, double u,
         if (fast) *fast = 1;
         return OSDM_OK;
     }
-    osdm_status s = eval_ring(t, P, u, v, nderiv, ws, err);
+    const uint16_t *live;
+    int nlive;
+    osdm_status s = eval_ring(t, P, p, leaf, u, v, nderiv, ws, &live, &nlive, err);
     if (s) return s;
     const unsigned short *map = t->cvmap + (size_t)P->ring_off * nc;
     const int rows = nderiv == 0 ? 1 : (nderiv == 1 ? 3 : 6);
-    for (int j = 0; j < P->nring; ++j)
-        for (int b = 0; b < nc; ++b) {
-            const double *val = ws->vals + ((size_t)j * nc + b) * 6;
-            int li = map[j * nc + b];
-            for (int d = 0; d < rows; ++d) w[d * ncv + li] += val[d];
-        }
+    for (int k = 0; k < nlive; ++k) {
+        const double *val = ws->vals + (size_t)k * 6;
+        int li = map[(live[k] >> 6) * nc + (live[k] & 63)];
+        for (int d = 0; d < rows; ++d) w[d * ncv + li] += val[d];
+    }
     chart_to_uv(P->e, nderiv, w, (size_t)ncv, P->ncv_spline);
     if (fast) *fast = 0;
     return OSDM_OK;
@@ -1496,7 +1537,8 @@ static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, doubl
      * size instead of the data's magnitude. */
     const double *ref = control + (size_t)t->cv[P->cv_off] * ncomp;
     memset(out, 0, sizeof(double) * 6 * (size_t)ncomp);
-    if (!force_full && P->bez_off >= 0 && osdm_patch_in_core(t, p, u, v)) {
+    int leaf;
+    if (locate(t, p, u, v, force_full, &leaf) && !force_full) {
         double B[6 * PT_MAXC];
         bernstein_eval(t, u, v, nderiv, B);
         if (bez) {
@@ -1520,20 +1562,18 @@ static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, doubl
         if (fast) *fast = 1;
         return OSDM_OK;
     }
-    osdm_status s = eval_ring(t, P, u, v, nderiv, ws, err);
+    const uint16_t *live;
+    int nlive;
+    osdm_status s = eval_ring(t, P, p, leaf, u, v, nderiv, ws, &live, &nlive, err);
     if (s) return s;
     const osdm_chart *ch = &t->chart[P->chart];
     const int *rl = t->ring + P->ring_off;
-    for (int j = 0; j < P->nring; ++j) {
-        const int *cps = ch->cp + (size_t)rl[j] * nc;
-        const double *vj = ws->vals + (size_t)j * nc * 6;
-        for (int b = 0; b < nc; ++b) {
-            const double *val = vj + 6 * b;
-            if (val[0] == 0 && val[1] == 0 && val[2] == 0 && val[3] == 0 && val[4] == 0 && val[5] == 0) continue;
-            const double *cb = control + (size_t)cps[b] * ncomp;
-            for (int d = 0; d < rows; ++d)
-                for (int c = 0; c < ncomp; ++c) out[d * ncomp + c] += val[d] * (cb[c] - ref[c]);
-        }
+    for (int k = 0; k < nlive; ++k) {
+        const double *val = ws->vals + (size_t)k * 6;
+        if (val[0] == 0 && val[1] == 0 && val[2] == 0 && val[3] == 0 && val[4] == 0 && val[5] == 0) continue;
+        const double *cb = control + (size_t)ch->cp[(size_t)rl[live[k] >> 6] * nc + (live[k] & 63)] * ncomp;
+        for (int d = 0; d < rows; ++d)
+            for (int c = 0; c < ncomp; ++c) out[d * ncomp + c] += val[d] * (cb[c] - ref[c]);
     }
     for (int c = 0; c < ncomp; ++c) out[c] += ref[c];
     chart_to_uv(P->e, nderiv, out, (size_t)ncomp, ncomp);

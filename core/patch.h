@@ -143,6 +143,8 @@ typedef struct osdm_patch_table {
     short dn2[OSDM_PATCH_MAX_COEF][6]; /* pairs (0,0) (0,1) (0,2) (1,1) (1,2) (2,2) */
     double multi[3][OSDM_PATCH_MAX_COEF]; /* multinomial coefficients of levels n, n-1, n-2 */
     int lvl_exp[3][OSDM_PATCH_MAX_COEF][3]; /* exponents of each index of levels n, n-1, n-2 */
+    struct osdm_dms_cells **cells; /* npatches: compiled evaluation per patch (dms_cells.h), NULL entries fall back */
+    size_t cells_bytes;     /* their size (included in bytes) */
 } osdm_patch_table;
 
 osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
@@ -150,16 +152,24 @@ osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, con
                                     osdm_patch_table *out, osdm_error *err);
 void osdm_patch_table_free(osdm_patch_table *t);
 
+/* The per-patch compiled evaluation (patch_cells.c): built last by osdm_patch_table_create
+ * (threads as its options), freed by osdm_patch_table_free. */
+osdm_status osdm_patch_cells_build(osdm_patch_table *t, int threads, osdm_error *err);
+void osdm_patch_cells_free(osdm_patch_table *t);
+
 /* Scratch of one thread: one DMS workspace per chart, made on first use. */
 typedef struct osdm_patch_ws osdm_patch_ws;
 osdm_status osdm_patch_ws_create(const osdm_patch_table *t, osdm_patch_ws **out, osdm_error *err);
 void osdm_patch_ws_destroy(osdm_patch_ws *ws);
 
-/* 1 if (u, v) of patch p lies in its core (evaluated by the fast path). */
+/* 1 if (u, v) of patch p lies in its core (evaluated by the fast path): the core
+ * test of core_lo, or a compiled cell where the spline is the core polynomial. */
 int osdm_patch_in_core(const osdm_patch_table *t, int p, double u, double v);
 
 /* Basis weights of patch p at (u, v): w[d * ncv + i] for control point cv[cv_off + i].
- * force_full: use the full recurrence even on the core. *fast (may be NULL) tells
+ * force_full: 0 the fastest path; 1 the full recurrence even on the core (the compiled
+ * cells, which compute the graph walk's arithmetic exactly, where they apply); 2 the
+ * plain graph walk of osdm_dms_eval_faces everywhere (tests). *fast (may be NULL) tells
  * which path ran. (u, v) outside the triangle are evaluated in the same
  * development (meaningful near the face). */
 osdm_status osdm_patch_eval_basis(const osdm_patch_table *t, int p, double u, double v, int nderiv,

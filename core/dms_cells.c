@@ -1,0 +1,658 @@
+/* dms_cells.c: the per-cell compiled evaluation of a patch's DMS basis (see
+ * dms_cells.h): the quadtree build (classification of the graph nodes against
+ * each cell, cost/memory trade-off) and the evaluation of one leaf. */
+#include "dms_cells.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dms_internal.h"
+#include "error.h"
+#include "simplex.h"
+
+#define CELLS_MAX_DEPTH 7
+#define CELLS_ID_BITS 28
+#define CELLS_ID_MASK ((1u << CELLS_ID_BITS) - 1u)
+#define CELLS_UV_TOL 1e-12
+
+/* Cost model, in units of one recurrence step (about 3 ns): what one point of
+ * a leaf costs, and what a byte of compiled data is worth. */
+#define COST_STEP 1.0      /* a node of degree > 0 */
+#define COST_CONST 0.15    /* a degree-0 node constant on the leaf */
+#define COST_EDGE 0.6      /* one half-open edge test */
+#define COST_TOP 0.6       /* one basis function handed to the gather */
+#define COST_LEAF 6.0      /* locating the leaf, setting up */
+#define COST_CORE 8.0      /* a core leaf: the Bezier form */
+#define COST_PER_BYTE 0.004
+
+typedef struct cells_leaf {
+    uint32_t off;     /* ent[off ..]: k0 constant, k0 tested, then degree 1 .. n */
+    uint32_t top_off; /* top[top_off ..] */
+    uint16_t cnt[OSDM_DMS_MAX_DEGREE + 2]; /* [0] k0 constant, [1] k0 tested, [1 + k] degree k */
+    uint16_t ntop;
+    uint16_t kind;
+} cells_leaf;
+
+struct osdm_dms_cells {
+    int32_t root;
+    int ntree, nleaves, nent, ntop;
+    int32_t *tree;
+    cells_leaf *leaf;
+    uint32_t *ent;
+    uint16_t *top;
+};
+
+/* The nodes live on one cell: degree-0 nodes with the edges still to test in
+ * bits 28..30, then nodes of degree 1..n in increasing degree; live basis functions. */
+typedef struct cell_list {
+    uint32_t *k0, *kk;
+    uint16_t *top;
+    int n0, nk, ntop, ntest, nedges;
+    int nkl[OSDM_DMS_MAX_DEGREE + 1];
+} cell_list;
+
+struct osdm_dms_cells_scratch {
+    int cap;
+    uint32_t *stamp;
+    uint32_t cur;
+    int lcap, tcap;
+    cell_list lv[CELLS_MAX_DEPTH + 2]; /* lv[0]: the reachable set; lv[1 + d]: the cell at depth d */
+    uint32_t *core0;
+    int ncore0, has_core;
+    /* output */
+    int32_t *tree;
+    int ntree, tree_cap;
+    cells_leaf *leaf;
+    int nleaves, leaf_cap;
+    uint32_t *ent;
+    int nent, ent_cap;
+    uint16_t *top;
+    int ntopout, top_cap;
+    int oom;
+    double *lw; int lw_cap; /* area weight of each emitted leaf (statistics) */
+    double st[8];           /* statistics accumulated over builds */
+    /* current build */
+    const osdm_dms_domain *d;
+    const int *faces;
+    const double *q;
+    double margin;
+    double curw;
+};
+
+/* ------------------------------------------------------------------ scratch */
+
+static void list_free(cell_list *l)
+{
+    free(l->k0);
+    free(l->kk);
+    free(l->top);
+    memset(l, 0, sizeof *l);
+}
+
+osdm_status osdm_dms_cells_scratch_create(int max_nodes, osdm_dms_cells_scratch **out, osdm_error *err)
+{
+    osdm_dms_cells_scratch *s = calloc(1, sizeof *s);
+    if (!s) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "cells: out of memory");
+    s->cap = max_nodes > 0 ? max_nodes : 1;
+    s->stamp = calloc((size_t)s->cap, sizeof *s->stamp);
+    if (!s->stamp) {
+        osdm_dms_cells_scratch_destroy(s);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "cells: out of memory");
+    }
+    *out = s;
+    return OSDM_OK;
+}
+
+void osdm_dms_cells_scratch_destroy(osdm_dms_cells_scratch *s)
+{
+    if (!s) return;
+    free(s->stamp);
+    for (int i = 0; i < CELLS_MAX_DEPTH + 2; ++i) list_free(&s->lv[i]);
+    free(s->core0);
+    free(s->tree);
+    free(s->leaf);
+    free(s->ent);
+    free(s->top);
+    if (getenv("OSDM_CELLS_STATS"))
+        fprintf(stderr, "cells: patches %.0f leaves %.1f/patch, per point: nk %.1f const %.1f tested %.1f edges %.1f tops %.1f core %.3f bytes/patch %.0f\n",
+                s->st[0], s->st[1] / s->st[0], s->st[2] / s->st[0], s->st[3] / s->st[0], s->st[4] / s->st[0], s->st[5] / s->st[0], s->st[6] / s->st[0], s->st[7] / s->st[0], (double)0);
+    free(s->lw);
+    free(s);
+}
+
+static uint32_t next_stamp(osdm_dms_cells_scratch *s)
+{
+    if (++s->cur == 0) {
+        memset(s->stamp, 0, (size_t)s->cap * sizeof *s->stamp);
+        s->cur = 1;
+    }
+    return s->cur;
+}
+
+static int ensure_lists(osdm_dms_cells_scratch *s, int nodes, int tops)
+{
+    if (nodes > s->lcap) {
+        for (int i = 0; i < CELLS_MAX_DEPTH + 2; ++i) {
+            uint32_t *a = realloc(s->lv[i].k0, sizeof(uint32_t) * (size_t)nodes);
+            if (!a) return -1;
+            s->lv[i].k0 = a;
+            a = realloc(s->lv[i].kk, sizeof(uint32_t) * (size_t)nodes);
+            if (!a) return -1;
+            s->lv[i].kk = a;
+        }
+        uint32_t *c = realloc(s->core0, sizeof(uint32_t) * (size_t)nodes);
+        if (!c) return -1;
+        s->core0 = c;
+        s->lcap = nodes;
+    }
+    if (tops > s->tcap) {
+        for (int i = 0; i < CELLS_MAX_DEPTH + 2; ++i) {
+            uint16_t *a = realloc(s->lv[i].top, sizeof(uint16_t) * (size_t)tops);
+            if (!a) return -1;
+            s->lv[i].top = a;
+        }
+        s->tcap = tops;
+    }
+    return 0;
+}
+
+#define GROW(ptr, n, cap, need)                                                   \
+    do {                                                                          \
+        if ((n) + (need) > (cap)) {                                               \
+            int nc_ = (cap) ? 2 * (cap) : 256;                                    \
+            while (nc_ < (n) + (need)) nc_ *= 2;                                  \
+            void *np_ = realloc((ptr), sizeof *(ptr) * (size_t)nc_);              \
+            if (!np_) {                                                           \
+                s->oom = 1;                                                       \
+                return INT32_MIN;                                                 \
+            }                                                                     \
+            (ptr) = np_;                                                          \
+            (cap) = nc_;                                                          \
+        }                                                                         \
+    } while (0)
+
+/* ------------------------------------------------------------------ classification */
+
+/* Degree-0 node (corners p, counter-clockwise) against the convex polygon X
+ * (nX points, counter-clockwise; nX = 1: a point). Returns 0 when the closed
+ * triangle misses the polygon by more than the margin, else 1 with *nm the
+ * edges of `mask` that do not keep the whole polygon strictly inside. */
+static int k0_classify(const double *p, unsigned mask, const double *X, int nX, double margin, unsigned *nm)
+{
+    unsigned m = 0;
+    for (int e = 0; e < 3; ++e) {
+        if (!((mask >> e) & 1u)) continue;
+        const double *a = p + 2 * e, *b = p + 2 * ((e + 1) % 3);
+        double ex = b[0] - a[0], ey = b[1] - a[1];
+        double tol = margin * sqrt(ex * ex + ey * ey);
+        double smin = INFINITY, smax = -INFINITY;
+        for (int k = 0; k < nX; ++k) {
+            double sv = ex * (X[2 * k + 1] - a[1]) - ey * (X[2 * k] - a[0]);
+            if (sv < smin) smin = sv;
+            if (sv > smax) smax = sv;
+        }
+        if (smax < -tol) return 0;
+        if (!(smin > tol)) m |= 1u << e;
+    }
+    if (m && nX >= 3)
+        for (int k = 0; k < nX; ++k) { /* the polygon's edges as separating axes */
+            const double *a = X + 2 * k, *b = X + 2 * ((k + 1) % nX);
+            double ex = b[0] - a[0], ey = b[1] - a[1];
+            double tol = margin * sqrt(ex * ex + ey * ey);
+            int out = 1;
+            for (int c = 0; c < 3 && out; ++c)
+                if (!(ex * (p[2 * c + 1] - a[1]) - ey * (p[2 * c] - a[0]) < -tol)) out = 0;
+            if (out) return 0;
+        }
+    *nm = m;
+    return 1;
+}
+
+static int popcount3(unsigned m) { return (int)(m & 1u) + (int)((m >> 1) & 1u) + (int)((m >> 2) & 1u); }
+
+/* C = the nodes of P live on the polygon X. */
+static void classify(osdm_dms_cells_scratch *s, const cell_list *P, const double *X, int nX, cell_list *C)
+{
+    const osdm_dms_domain *d = s->d;
+    const uint32_t cur = next_stamp(s);
+    C->n0 = C->nk = C->ntop = C->ntest = C->nedges = 0;
+    for (int i = 0; i < P->n0; ++i) {
+        uint32_t id = P->k0[i] & CELLS_ID_MASK;
+        unsigned mask = P->k0[i] >> CELLS_ID_BITS, nm;
+        if (!k0_classify(d->coefs[id].p, mask, X, nX, s->margin, &nm)) continue;
+        C->k0[C->n0++] = id | (uint32_t)nm << CELLS_ID_BITS;
+        s->stamp[id] = cur;
+        if (nm) {
+            C->ntest++;
+            C->nedges += popcount3(nm);
+        }
+    }
+    const int n = d->n;
+    int i = 0;
+    for (int k = 1; k <= n; ++k) {
+        int cnt = 0;
+        for (int e = 0; e < P->nkl[k]; ++e, ++i) {
+            uint32_t id = P->kk[i] & CELLS_ID_MASK;
+            const dms_node *nd = d->nodes + id;
+            if (s->stamp[nd->child[0]] == cur || s->stamp[nd->child[1]] == cur || s->stamp[nd->child[2]] == cur) {
+                C->kk[C->nk++] = id;
+                s->stamp[id] = cur;
+                ++cnt;
+            }
+        }
+        C->nkl[k] = cnt;
+    }
+    const int nc = d->ncoef;
+    for (int t = 0; t < P->ntop; ++t) {
+        int f = s->faces[P->top[t] >> 6], b = P->top[t] & 63;
+        int id = d->top[f * nc + b];
+        if (id >= 0 && s->stamp[id] == cur) C->top[C->ntop++] = P->top[t];
+    }
+}
+
+/* ------------------------------------------------------------------ build */
+
+static void collect(osdm_dms_cells_scratch *s, int id, cell_list *R, int *byk, int *nbyk, uint32_t cur)
+{
+    if (id < 0 || s->stamp[id] == cur) return;
+    s->stamp[id] = cur;
+    const dms_node *nd = s->d->nodes + id;
+    if (nd->k < 0) return;
+    if (nd->k == 0) {
+        R->k0[R->n0++] = (uint32_t)id | 7u << CELLS_ID_BITS;
+        return;
+    }
+    for (int j = 0; j < 3; ++j) collect(s, nd->child[j], R, byk, nbyk, cur);
+    byk[(*nbyk)++] = id;
+}
+
+static int is_core(const osdm_dms_cells_scratch *s, const cell_list *C)
+{
+    if (!s->has_core || C->ntest || C->n0 != s->ncore0) return 0;
+    for (int i = 0; i < C->n0; ++i)
+        if (C->k0[i] != s->core0[i]) return 0;
+    return 1;
+}
+
+static double leaf_time(const cell_list *C, int core)
+{
+    if (core) return COST_CORE;
+    return COST_LEAF + COST_STEP * C->nk + COST_CONST * (C->n0 - C->ntest) + COST_EDGE * C->nedges +
+           0.3 * C->ntest + COST_TOP * C->ntop;
+}
+
+static double leaf_bytes(const cell_list *C, int core)
+{
+    return (double)sizeof(cells_leaf) + (core ? 0.0 : 4.0 * (C->n0 + C->nk) + 2.0 * C->ntop);
+}
+
+static int32_t emit_leaf(osdm_dms_cells_scratch *s, const cell_list *C, int core)
+{
+    GROW(s->leaf, s->nleaves, s->leaf_cap, 1);
+    if (s->nleaves >= s->lw_cap) {
+        int nc_ = s->lw_cap ? 2 * s->lw_cap : 256;
+        double *np_ = realloc(s->lw, sizeof(double) * (size_t)nc_);
+        if (!np_) { s->oom = 1; return INT32_MIN; }
+        s->lw = np_; s->lw_cap = nc_;
+    }
+    s->lw[s->nleaves] = s->curw;
+    cells_leaf *L = &s->leaf[s->nleaves];
+    memset(L, 0, sizeof *L);
+    L->kind = (uint16_t)(core ? OSDM_DMS_CELL_CORE : OSDM_DMS_CELL_PROGRAM);
+    L->off = (uint32_t)s->nent;
+    L->top_off = (uint32_t)s->ntopout;
+    if (!core) {
+        GROW(s->ent, s->nent, s->ent_cap, C->n0 + C->nk);
+        GROW(s->top, s->ntopout, s->top_cap, C->ntop);
+        uint32_t *e = s->ent + s->nent;
+        int w = 0;
+        for (int i = 0; i < C->n0; ++i)
+            if (!(C->k0[i] >> CELLS_ID_BITS)) e[w++] = C->k0[i];
+        L->cnt[0] = (uint16_t)w;
+        for (int i = 0; i < C->n0; ++i)
+            if (C->k0[i] >> CELLS_ID_BITS) e[w++] = C->k0[i];
+        L->cnt[1] = (uint16_t)(w - L->cnt[0]);
+        memcpy(e + w, C->kk, sizeof(uint32_t) * (size_t)C->nk);
+        for (int k = 1; k <= s->d->n; ++k) L->cnt[1 + k] = (uint16_t)C->nkl[k];
+        s->nent += C->n0 + C->nk;
+        memcpy(s->top + s->ntopout, C->top, sizeof(uint16_t) * (size_t)C->ntop);
+        L->ntop = (uint16_t)C->ntop;
+        s->ntopout += C->ntop;
+    }
+    return -(s->nleaves++ + 1);
+}
+
+static void uv_to_x(const double *q, double u, double v, double x[2])
+{
+    const double l0 = 1.0 - u - v;
+    x[0] = l0 * q[0] + u * q[2] + v * q[4];
+    x[1] = l0 * q[1] + u * q[3] + v * q[5];
+}
+
+/* Builds the cell [u0, u0 + h] x [v0, v0 + h] at depth `depth` from the parent's list P;
+ * returns its tree slot and its objective (expected time weighted by area, plus bytes). */
+static int32_t build_cell(osdm_dms_cells_scratch *s, double u0, double v0, double h, int depth, const cell_list *P,
+                          double *J)
+{
+    *J = 0.0;
+    if (u0 + v0 > 1.0 + CELLS_UV_TOL) return INT32_MIN; /* misses the triangle */
+    /* the square clipped to u + v <= 1 + tol, counter-clockwise */
+    double sq[8] = {u0, v0, u0 + h, v0, u0 + h, v0 + h, u0, v0 + h}, uvp[10];
+    int np = 0;
+    const double lim = 1.0 + CELLS_UV_TOL;
+    for (int k = 0; k < 4; ++k) {
+        const double *a = sq + 2 * k, *b = sq + 2 * ((k + 1) % 4);
+        double fa = a[0] + a[1] - lim, fb = b[0] + b[1] - lim;
+        if (fa <= 0) {
+            uvp[2 * np] = a[0];
+            uvp[2 * np + 1] = a[1];
+            ++np;
+        }
+        if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) {
+            double t = fa / (fa - fb);
+            uvp[2 * np] = a[0] + t * (b[0] - a[0]);
+            uvp[2 * np + 1] = a[1] + t * (b[1] - a[1]);
+            ++np;
+        }
+    }
+    double X[10], area = 0.0;
+    for (int k = 0; k < np; ++k) {
+        uv_to_x(s->q, uvp[2 * k], uvp[2 * k + 1], X + 2 * k);
+        const double *a = uvp + 2 * k, *b = uvp + 2 * ((k + 1) % np);
+        area += a[0] * b[1] - a[1] * b[0];
+    }
+    const double w = area; /* (2 * area) / (2 * area of the uv triangle = 1) */
+    if (np < 3) return INT32_MIN;
+    cell_list *C = &s->lv[1 + depth];
+    classify(s, P, X, np, C);
+    const int core = is_core(s, C);
+    const double jleaf = w * leaf_time(C, core) + COST_PER_BYTE * leaf_bytes(C, core);
+    if (depth < CELLS_MAX_DEPTH && C->ntest > 0 &&
+        w * (leaf_time(C, core) - COST_CORE) > COST_PER_BYTE * (4.0 * sizeof(cells_leaf) + 16.0)) {
+        const int sv_tree = s->ntree, sv_leaf = s->nleaves, sv_ent = s->nent, sv_top = s->ntopout;
+        GROW(s->tree, s->ntree, s->tree_cap, 4);
+        const int r = s->ntree / 4;
+        s->ntree += 4;
+        double jsplit = COST_PER_BYTE * 16.0;
+        const double hh = 0.5 * h;
+        for (int qi = 0; qi < 4 && !s->oom; ++qi) {
+            double jc;
+            int32_t slot = build_cell(s, u0 + ((qi & 1) ? hh : 0.0), v0 + ((qi & 2) ? hh : 0.0), hh, depth + 1, C,
+                                      &jc);
+            s->tree[4 * r + qi] = slot;
+            jsplit += jc;
+        }
+        if (s->oom) return INT32_MIN;
+        if (jsplit < jleaf) {
+            *J = jsplit;
+            return r;
+        }
+        s->ntree = sv_tree;
+        s->nleaves = sv_leaf;
+        s->nent = sv_ent;
+        s->ntopout = sv_top;
+        /* the children overwrote the deeper lists only: C is intact */
+    }
+    *J = jleaf;
+    s->curw = w;
+    return emit_leaf(s, C, core);
+}
+
+osdm_status osdm_dms_cells_create(const osdm_dms_domain *d, int nfaces, const int *faces, const double q[6],
+                                  const double *core_uv, osdm_dms_cells_scratch *s, osdm_dms_cells **out,
+                                  osdm_error *err)
+{
+    *out = NULL;
+    if (!d || !faces || nfaces < 1 || !s) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "cells: bad arguments");
+    if ((uint32_t)d->nnodes > CELLS_ID_MASK || nfaces > 1024 || d->ncoef > 64 || d->nnodes > s->cap) return OSDM_OK;
+    const int nc = d->ncoef;
+    s->d = d;
+    s->faces = faces;
+    s->q = q;
+    double scale = 0.0;
+    for (int i = 0; i < 6; ++i) scale = fmax(scale, fabs(q[i]));
+    scale += fabs(q[2] - q[0]) + fabs(q[3] - q[1]) + fabs(q[4] - q[0]) + fabs(q[5] - q[1]);
+    s->margin = 1e-10 * scale;
+    if (ensure_lists(s, d->nnodes, nfaces * nc)) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "cells: out of memory");
+    s->ntree = s->nleaves = s->nent = s->ntopout = 0;
+    s->oom = 0;
+    /* the reachable set, degree-0 nodes in first-reached order, others by degree */
+    cell_list *R = &s->lv[0];
+    R->n0 = R->nk = R->ntop = R->ntest = R->nedges = 0;
+    int *byk = malloc(sizeof(int) * (size_t)d->nnodes);
+    if (!byk) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "cells: out of memory");
+    int nbyk = 0;
+    uint32_t cur = next_stamp(s);
+    for (int i = 0; i < nfaces; ++i)
+        for (int b = 0; b < nc; ++b) {
+            int id = d->top[faces[i] * nc + b];
+            collect(s, id, R, byk, &nbyk, cur);
+            if (id >= 0 && d->nodes[id].k >= 0) R->top[R->ntop++] = (uint16_t)(i << 6 | b);
+        }
+    for (int k = 1; k <= d->n; ++k) {
+        int cnt = 0;
+        for (int i = 0; i < nbyk; ++i)
+            if (d->nodes[byk[i]].k == k) R->kk[R->nk++] = (uint32_t)byk[i], ++cnt;
+        R->nkl[k] = cnt;
+    }
+    free(byk);
+    /* the core's pattern */
+    s->has_core = 0;
+    if (core_uv) {
+        double x[2];
+        uv_to_x(q, core_uv[0], core_uv[1], x);
+        cell_list *C = &s->lv[1];
+        classify(s, R, x, 1, C);
+        if (C->ntest == 0) {
+            s->has_core = 1;
+            s->ncore0 = C->n0;
+            memcpy(s->core0, C->k0, sizeof(uint32_t) * (size_t)C->n0);
+        }
+    }
+    double J;
+    int32_t root = build_cell(s, 0.0, 0.0, 1.0, 0, R, &J);
+    if (s->oom) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "cells: out of memory");
+    osdm_dms_cells *c = calloc(1, sizeof *c);
+    if (!c) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "cells: out of memory");
+    c->root = root;
+    c->ntree = s->ntree / 4;
+    c->nleaves = s->nleaves;
+    c->nent = s->nent;
+    c->ntop = s->ntopout;
+    c->tree = malloc(sizeof(int32_t) * (size_t)(s->ntree + 1));
+    c->leaf = malloc(sizeof(cells_leaf) * (size_t)(s->nleaves + 1));
+    c->ent = malloc(sizeof(uint32_t) * (size_t)(s->nent + 1));
+    c->top = malloc(sizeof(uint16_t) * (size_t)(s->ntopout + 1));
+    if (!c->tree || !c->leaf || !c->ent || !c->top) {
+        osdm_dms_cells_destroy(c);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "cells: out of memory");
+    }
+    if (s->ntree) memcpy(c->tree, s->tree, sizeof(int32_t) * (size_t)s->ntree);
+    if (s->nleaves) memcpy(c->leaf, s->leaf, sizeof(cells_leaf) * (size_t)s->nleaves);
+    if (s->nent) memcpy(c->ent, s->ent, sizeof(uint32_t) * (size_t)s->nent);
+    if (s->ntopout) memcpy(c->top, s->top, sizeof(uint16_t) * (size_t)s->ntopout);
+    *out = c;
+    s->st[0] += 1; s->st[1] += c->nleaves;
+    for (int l = 0; l < c->nleaves; ++l) {
+        const cells_leaf *L = &c->leaf[l];
+        double w = s->lw[l];
+        if (L->kind == OSDM_DMS_CELL_CORE) { s->st[7] += w; continue; }
+        int nk = 0;
+        for (int k = 1; k <= d->n; ++k) nk += L->cnt[1 + k];
+        s->st[2] += w * nk; s->st[3] += w * L->cnt[0]; s->st[4] += w * L->cnt[1]; s->st[6] += w * L->ntop;
+    }
+    return OSDM_OK;
+}
+
+void osdm_dms_cells_destroy(osdm_dms_cells *c)
+{
+    if (!c) return;
+    free(c->tree);
+    free(c->leaf);
+    free(c->ent);
+    free(c->top);
+    free(c);
+}
+
+size_t osdm_dms_cells_bytes(const osdm_dms_cells *c)
+{
+    if (!c) return 0;
+    return sizeof *c + sizeof(int32_t) * 4 * (size_t)c->ntree + sizeof(cells_leaf) * (size_t)c->nleaves +
+           sizeof(uint32_t) * (size_t)c->nent + sizeof(uint16_t) * (size_t)c->ntop;
+}
+
+int osdm_dms_cells_num_leaves(const osdm_dms_cells *c) { return c ? c->nleaves : 0; }
+
+int osdm_dms_cells_locate(const osdm_dms_cells *c, double u, double v)
+{
+    return osdm_dms_cells_locate_tree(c->tree, c->root, u, v);
+}
+
+int osdm_dms_cells_leaf_kind(const osdm_dms_cells *c, int leaf) { return c->leaf[leaf].kind; }
+
+/* ------------------------------------------------------------------ evaluation */
+
+/* side(a, b, x) > 0 by the floating-point filter of osdm_orient2d_sign_fast
+ * alone: *sure is 0 where the filter cannot decide (then ask osdm_simplex_side). */
+static inline int side_pos_filtered(const double *a, const double *b, const double *c, int *sure)
+{
+    double detleft = (a[0] - c[0]) * (b[1] - c[1]);
+    double detright = (a[1] - c[1]) * (b[0] - c[0]);
+    double det = detleft - detright;
+    double bound = 3.3306690738754716e-16 * (fabs(detleft) + fabs(detright));
+    *sure = (det > bound) | (-det > bound);
+    return det > bound;
+}
+
+/* The values of one degree-0 node with the edges of mask m to test. */
+static inline double k0_value(const double *p, uint32_t m, const double x[2])
+{
+    int s0, s1, s2;
+    int i0 = side_pos_filtered(p, p + 2, x, &s0);
+    int i1 = side_pos_filtered(p + 2, p + 4, x, &s1);
+    int i2 = side_pos_filtered(p + 4, p, x, &s2);
+    const int sure = (s0 | !(m & 1u)) & (s1 | !((m >> 1) & 1u)) & (s2 | !((m >> 2) & 1u));
+    int in;
+    if (sure) {
+        in = (i0 | !(m & 1u)) & (i1 | !((m >> 1) & 1u)) & (i2 | !((m >> 2) & 1u));
+    } else {
+        in = 1;
+        if ((m & 1u) && osdm_simplex_side(p, p + 2, x) <= 0) in = 0;
+        if (in && (m & 2u) && osdm_simplex_side(p + 2, p + 4, x) <= 0) in = 0;
+        if (in && (m & 4u) && osdm_simplex_side(p + 4, p, x) <= 0) in = 0;
+    }
+    return p[6] * (double)in;
+}
+
+/* The zero invariant: ws->zval holds 0 wherever no evaluation is running, so
+ * that a node dropped from a leaf reads as 0 when a live parent asks for it.
+ * A node of degree k gets the derivatives of order <= nderiv - (n - k) only:
+ * a derivative of M(u|V) needs only the values of its children (simplex.h),
+ * so lower derivatives of lower nodes are never read; the values that are
+ * computed are computed with the graph walk's arithmetic. */
+void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int leaf, const int *faces,
+                         const double x[2], int nderiv, double *vals, const uint16_t **top, int *ntop,
+                         osdm_dms_workspace *ws)
+{
+    const cells_leaf *L = &c->leaf[leaf];
+    const uint32_t *e = c->ent + L->off;
+    double *val = ws->zval;
+    const dms_coef *co = d->coefs;
+    const dms_node *nodes = d->nodes;
+    const int n = d->n, nc = d->ncoef;
+    /* degree 0: constant on the leaf */
+    for (int i = 0; i < L->cnt[0]; ++i) val[6 * (size_t)e[i]] = co[e[i]].p[6];
+    e += L->cnt[0];
+    /* degree 0: the edge tests the leaf leaves open */
+    for (int i = 0; i < L->cnt[1]; ++i) {
+        const uint32_t id = e[i] & CELLS_ID_MASK, m = e[i] >> CELLS_ID_BITS;
+        val[6 * (size_t)id] = k0_value(co[id].p, m, x);
+    }
+    e += L->cnt[1];
+    for (int k = 1; k <= n; ++k) {
+        const int cnt = L->cnt[1 + k];
+        const int r = nderiv - (n - k);
+        if (r >= 2) {
+            for (int i = 0; i < cnt; ++i) {
+                const uint32_t id = e[i];
+                const dms_node *nd = nodes + id;
+                osdm_simplex_combine(co[id].p, k, x, 2, val + 6 * (size_t)nd->child[0], val + 6 * (size_t)nd->child[1],
+                                     val + 6 * (size_t)nd->child[2], val + 6 * (size_t)id);
+            }
+        } else {
+            const double kd = (double)k;
+            for (int i = 0; i < cnt; ++i) {
+                const uint32_t id = e[i];
+                const dms_node *nd = nodes + id;
+                const double *cp = co[id].p;
+                const double *ch0 = val + 6 * (size_t)nd->child[0], *ch1 = val + 6 * (size_t)nd->child[1],
+                             *ch2 = val + 6 * (size_t)nd->child[2];
+                double *out = val + 6 * (size_t)id;
+                /* osdm_simplex_combine, rows 0..2, the same arithmetic */
+                const double inv = cp[6];
+                double ax = cp[0] - x[0], ay = cp[1] - x[1];
+                double bx = cp[2] - x[0], by = cp[3] - x[1];
+                double cx = cp[4] - x[0], cy = cp[5] - x[1];
+                double l0 = (bx * cy - by * cx) * inv;
+                double l1 = (cx * ay - cy * ax) * inv;
+                double l2 = (ax * by - ay * bx) * inv;
+                out[0] = l0 * ch0[0] + l1 * ch1[0] + l2 * ch2[0];
+                if (r >= 1) {
+                    double kk = kd * inv;
+                    double g0x = cp[3] - cp[5], g0y = cp[4] - cp[2];
+                    double g1x = cp[5] - cp[1], g1y = cp[0] - cp[4];
+                    double g2x = cp[1] - cp[3], g2y = cp[2] - cp[0];
+                    out[1] = kk * (g0x * ch0[0] + g1x * ch1[0] + g2x * ch2[0]);
+                    out[2] = kk * (g0y * ch0[0] + g1y * ch1[0] + g2y * ch2[0]);
+                }
+            }
+        }
+        e += cnt;
+    }
+    /* the basis functions */
+    const uint16_t *tp = c->top + L->top_off;
+    for (int t = 0; t < L->ntop; ++t) {
+        const int f = faces[tp[t] >> 6], b = tp[t] & 63;
+        const int id = d->top[f * nc + b];
+        const double a = d->top_area[f * nc + b];
+        const double *v = val + 6 * (size_t)id;
+        double *o = vals + 6 * (size_t)t;
+        o[0] = a * v[0];
+        o[1] = a * v[1];
+        o[2] = a * v[2];
+        if (nderiv >= 2) {
+            o[3] = a * v[3];
+            o[4] = a * v[4];
+            o[5] = a * v[5];
+        } else {
+            o[3] = o[4] = o[5] = 0.0;
+        }
+    }
+    *top = tp;
+    *ntop = L->ntop;
+    /* back to zero */
+    e = c->ent + L->off;
+    const int n0 = L->cnt[0] + L->cnt[1];
+    for (int i = 0; i < n0; ++i) val[6 * (size_t)(e[i] & CELLS_ID_MASK)] = 0.0;
+    e += n0;
+    for (int k = 1; k <= n; ++k) {
+        const int cnt = L->cnt[1 + k];
+        const int r = nderiv - (n - k);
+        if (r <= 0) {
+            for (int i = 0; i < cnt; ++i) val[6 * (size_t)e[i]] = 0.0;
+        } else if (r == 1) {
+            for (int i = 0; i < cnt; ++i) {
+                double *o = val + 6 * (size_t)e[i];
+                o[0] = o[1] = o[2] = 0.0;
+            }
+        } else {
+            for (int i = 0; i < cnt; ++i) {
+                double *o = val + 6 * (size_t)e[i];
+                o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = 0.0;
+            }
+        }
+        e += cnt;
+    }
+}

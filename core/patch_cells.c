@@ -1,0 +1,98 @@
+/* patch_cells.c: the per-patch compiled evaluation data (dms_cells.h): built
+ * for every patch once the patch table stands (osdm_patch_table_create calls
+ * osdm_patch_cells_build last), freed with the table. The evaluation that
+ * uses it lives with the other evaluation functions in patch.c. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "dms_cells.h"
+#include "error.h"
+#include "patch.h"
+
+/* A point of the patch's core in (u, v): its incentre, if the core test accepts it. */
+static int core_point(const osdm_patch_table *t, int p, double uv[2])
+{
+    const osdm_patch *P = &t->patch[p];
+    if (P->bez_off < 0) return 0;
+    const double *q = P->q;
+    double len[3];
+    for (int k = 0; k < 3; ++k) { /* the edge opposite corner k */
+        const double *a = q + 2 * ((k + 1) % 3), *b = q + 2 * ((k + 2) % 3);
+        len[k] = hypot(b[0] - a[0], b[1] - a[1]);
+    }
+    double s = len[0] + len[1] + len[2];
+    if (!(s > 0)) return 0;
+    uv[0] = len[1] / s;
+    uv[1] = len[2] / s;
+    return 1.0 - uv[0] - uv[1] > P->core_lo[0] && uv[0] > P->core_lo[1] && uv[1] > P->core_lo[2];
+}
+
+void osdm_patch_cells_free(osdm_patch_table *t)
+{
+    if (!t->cells) return;
+    for (int p = 0; p < t->npatches; ++p) osdm_dms_cells_destroy(t->cells[p]);
+    free(t->cells);
+    t->cells = NULL;
+    t->cells_bytes = 0;
+}
+
+osdm_status osdm_patch_cells_build(osdm_patch_table *t, int threads, osdm_error *err)
+{
+    t->cells = NULL;
+    t->cells_bytes = 0;
+    if (t->npatches == 0 || getenv("OSDM_NO_CELLS")) return OSDM_OK; /* TEMP: A/B timing */
+    osdm_dms_cells **cells = calloc((size_t)t->npatches, sizeof *cells);
+    if (!cells) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "patch cells: out of memory");
+    osdm_status st = OSDM_OK;
+    osdm_error first = {OSDM_OK, ""};
+#ifdef _OPENMP
+    const int nt = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel num_threads(nt)
+#else
+    (void)threads;
+#endif
+    {
+        osdm_error e = {OSDM_OK, ""};
+        osdm_dms_cells_scratch *s = NULL;
+        osdm_status my = osdm_dms_cells_scratch_create(t->max_chart_nodes, &s, &e);
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 16)
+#endif
+        for (int p = 0; p < t->npatches; ++p) {
+            if (my) continue;
+            const osdm_patch *P = &t->patch[p];
+            double uv[2];
+            const int has_core = core_point(t, p, uv);
+            my = osdm_dms_cells_create(t->chart[P->chart].dom, P->nring, t->ring + P->ring_off, P->q,
+                                       has_core ? uv : NULL, s, &cells[p], &e);
+        }
+        osdm_dms_cells_scratch_destroy(s);
+#ifdef _OPENMP
+#pragma omp critical(osdm_patch_cells)
+#endif
+        if (my && !st) {
+            st = my;
+            first = e;
+        }
+    }
+    if (st) {
+        for (int p = 0; p < t->npatches; ++p) osdm_dms_cells_destroy(cells[p]);
+        free(cells);
+        if (err) *err = first;
+        return st;
+    }
+    t->cells = cells;
+    size_t b = sizeof *cells * (size_t)t->npatches;
+    for (int p = 0; p < t->npatches; ++p) b += osdm_dms_cells_bytes(cells[p]);
+    t->cells_bytes = b;
+    t->bytes += b;
+    /* osdm_dms_workspace: the cells' zeroed value array, 6 doubles per node */
+    for (int c = 0; c < t->ncharts; ++c)
+        t->workspace_bytes += ((size_t)osdm_dms_num_nodes(t->chart[c].dom) + 1) * 6 * sizeof(double);
+    return OSDM_OK;
+}
