@@ -116,7 +116,7 @@ void osdm_dms_cells_scratch_destroy(osdm_dms_cells_scratch *s)
     free(s->ent);
     free(s->top);
     if (getenv("OSDM_CELLS_STATS"))
-        fprintf(stderr, "cells: patches %.0f leaves %.1f/patch, per point: nk %.1f const %.1f tested %.1f edges %.1f tops %.1f core %.3f bytes/patch %.0f\n",
+        fprintf(stderr, "cells: patches %.0f leaves %.1f/patch, per point: nk %.1f const %.1f tested %.1f classified %.1f tops %.1f core %.3f bytes/patch %.0f\n",
                 s->st[0], s->st[1] / s->st[0], s->st[2] / s->st[0], s->st[3] / s->st[0], s->st[4] / s->st[0], s->st[5] / s->st[0], s->st[6] / s->st[0], s->st[7] / s->st[0], (double)0);
     free(s->lw);
     free(s);
@@ -186,7 +186,7 @@ static int k0_classify(const double *p, unsigned mask, const double *X, int nX, 
         if (!((mask >> e) & 1u)) continue;
         const double *a = p + 2 * e, *b = p + 2 * ((e + 1) % 3);
         double ex = b[0] - a[0], ey = b[1] - a[1];
-        double tol = margin * sqrt(ex * ex + ey * ey);
+        double tol = margin * (fabs(ex) + fabs(ey)); /* >= margin * length */
         double smin = INFINITY, smax = -INFINITY;
         for (int k = 0; k < nX; ++k) {
             double sv = ex * (X[2 * k + 1] - a[1]) - ey * (X[2 * k] - a[0]);
@@ -200,7 +200,7 @@ static int k0_classify(const double *p, unsigned mask, const double *X, int nX, 
         for (int k = 0; k < nX; ++k) { /* the polygon's edges as separating axes */
             const double *a = X + 2 * k, *b = X + 2 * ((k + 1) % nX);
             double ex = b[0] - a[0], ey = b[1] - a[1];
-            double tol = margin * sqrt(ex * ex + ey * ey);
+            double tol = margin * (fabs(ex) + fabs(ey));
             int out = 1;
             for (int c = 0; c < 3 && out; ++c)
                 if (!(ex * (p[2 * c + 1] - a[1]) - ey * (p[2 * c] - a[0]) < -tol)) out = 0;
@@ -367,10 +367,13 @@ static int32_t build_cell(osdm_dms_cells_scratch *s, double u0, double v0, doubl
     if (np < 3) return INT32_MIN;
     cell_list *C = &s->lv[1 + depth];
     classify(s, P, X, np, C);
+    s->st[5] += 1;
     const int core = is_core(s, C);
     const double jleaf = w * leaf_time(C, core) + COST_PER_BYTE * leaf_bytes(C, core);
+    /* split when the children could plausibly pay: at most half the time saved, children
+     * each about 0.6 of this leaf's size (an estimate that bounds the search) */
     if (depth < CELLS_MAX_DEPTH && C->ntest > 0 &&
-        w * (leaf_time(C, core) - COST_CORE) > COST_PER_BYTE * (4.0 * sizeof(cells_leaf) + 16.0)) {
+        0.5 * w * (leaf_time(C, core) - COST_CORE) > COST_PER_BYTE * (1.8 * leaf_bytes(C, core) + 16.0)) {
         const int sv_tree = s->ntree, sv_leaf = s->nleaves, sv_ent = s->nent, sv_top = s->ntopout;
         GROW(s->tree, s->ntree, s->tree_cap, 4);
         const int r = s->ntree / 4;
@@ -505,12 +508,12 @@ size_t osdm_dms_cells_bytes(const osdm_dms_cells *c)
 
 int osdm_dms_cells_num_leaves(const osdm_dms_cells *c) { return c ? c->nleaves : 0; }
 
-int osdm_dms_cells_locate(const osdm_dms_cells *c, double u, double v)
+int osdm_dms_cells_locate(const osdm_dms_cells *c, double u, double v, int *kind)
 {
-    return osdm_dms_cells_locate_tree(c->tree, c->root, u, v);
+    int l = osdm_dms_cells_locate_tree(c->tree, c->root, u, v);
+    *kind = l >= 0 ? c->leaf[l].kind : -1;
+    return l;
 }
-
-int osdm_dms_cells_leaf_kind(const osdm_dms_cells *c, int leaf) { return c->leaf[leaf].kind; }
 
 /* ------------------------------------------------------------------ evaluation */
 
@@ -548,64 +551,63 @@ static inline double k0_value(const double *p, uint32_t m, const double x[2])
 
 /* The zero invariant: ws->zval holds 0 wherever no evaluation is running, so
  * that a node dropped from a leaf reads as 0 when a live parent asks for it.
- * A node of degree k gets the derivatives of order <= nderiv - (n - k) only:
- * a derivative of M(u|V) needs only the values of its children (simplex.h),
- * so lower derivatives of lower nodes are never read; the values that are
- * computed are computed with the graph walk's arithmetic. */
+ * Layout: values z0[id], first derivatives z1[2 id + 0..1], second z2[3 id + 0..2]
+ * (dense where most nodes need their value only). A node of degree k gets
+ * the derivatives of order <= nderiv - (n - k) only: a derivative of M(u|V)
+ * needs only the values of its children (simplex.h), so lower derivatives of
+ * lower nodes are never read; what is computed is computed with the
+ * arithmetic of osdm_simplex_combine (the graph walk's). */
 void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int leaf, const int *faces,
                          const double x[2], int nderiv, double *vals, const uint16_t **top, int *ntop,
                          osdm_dms_workspace *ws)
 {
     const cells_leaf *L = &c->leaf[leaf];
     const uint32_t *e = c->ent + L->off;
-    double *val = ws->zval;
+    const size_t N1 = (size_t)d->nnodes + 1;
+    double *z0 = ws->zval, *z1 = z0 + N1, *z2 = z0 + 3 * N1;
     const dms_coef *co = d->coefs;
     const dms_node *nodes = d->nodes;
     const int n = d->n, nc = d->ncoef;
+    const double x0 = x[0], x1 = x[1];
     /* degree 0: constant on the leaf */
-    for (int i = 0; i < L->cnt[0]; ++i) val[6 * (size_t)e[i]] = co[e[i]].p[6];
+    for (int i = 0; i < L->cnt[0]; ++i) z0[e[i]] = co[e[i]].p[6];
     e += L->cnt[0];
     /* degree 0: the edge tests the leaf leaves open */
     for (int i = 0; i < L->cnt[1]; ++i) {
         const uint32_t id = e[i] & CELLS_ID_MASK, m = e[i] >> CELLS_ID_BITS;
-        val[6 * (size_t)id] = k0_value(co[id].p, m, x);
+        z0[id] = k0_value(co[id].p, m, x);
     }
     e += L->cnt[1];
     for (int k = 1; k <= n; ++k) {
         const int cnt = L->cnt[1 + k];
         const int r = nderiv - (n - k);
-        if (r >= 2) {
-            for (int i = 0; i < cnt; ++i) {
-                const uint32_t id = e[i];
-                const dms_node *nd = nodes + id;
-                osdm_simplex_combine(co[id].p, k, x, 2, val + 6 * (size_t)nd->child[0], val + 6 * (size_t)nd->child[1],
-                                     val + 6 * (size_t)nd->child[2], val + 6 * (size_t)id);
-            }
-        } else {
-            const double kd = (double)k;
-            for (int i = 0; i < cnt; ++i) {
-                const uint32_t id = e[i];
-                const dms_node *nd = nodes + id;
-                const double *cp = co[id].p;
-                const double *ch0 = val + 6 * (size_t)nd->child[0], *ch1 = val + 6 * (size_t)nd->child[1],
-                             *ch2 = val + 6 * (size_t)nd->child[2];
-                double *out = val + 6 * (size_t)id;
-                /* osdm_simplex_combine, rows 0..2, the same arithmetic */
-                const double inv = cp[6];
-                double ax = cp[0] - x[0], ay = cp[1] - x[1];
-                double bx = cp[2] - x[0], by = cp[3] - x[1];
-                double cx = cp[4] - x[0], cy = cp[5] - x[1];
-                double l0 = (bx * cy - by * cx) * inv;
-                double l1 = (cx * ay - cy * ax) * inv;
-                double l2 = (ax * by - ay * bx) * inv;
-                out[0] = l0 * ch0[0] + l1 * ch1[0] + l2 * ch2[0];
-                if (r >= 1) {
-                    double kk = kd * inv;
-                    double g0x = cp[3] - cp[5], g0y = cp[4] - cp[2];
-                    double g1x = cp[5] - cp[1], g1y = cp[0] - cp[4];
-                    double g2x = cp[1] - cp[3], g2y = cp[2] - cp[0];
-                    out[1] = kk * (g0x * ch0[0] + g1x * ch1[0] + g2x * ch2[0]);
-                    out[2] = kk * (g0y * ch0[0] + g1y * ch1[0] + g2y * ch2[0]);
+        const double kd = (double)k;
+        for (int i = 0; i < cnt; ++i) {
+            const uint32_t id = e[i];
+            const int *ch = nodes[id].child;
+            const double *cp = co[id].p;
+            const double inv = cp[6];
+            double ax = cp[0] - x0, ay = cp[1] - x1;
+            double bx = cp[2] - x0, by = cp[3] - x1;
+            double cx = cp[4] - x0, cy = cp[5] - x1;
+            double l0 = (bx * cy - by * cx) * inv;
+            double l1 = (cx * ay - cy * ax) * inv;
+            double l2 = (ax * by - ay * bx) * inv;
+            const double v0 = z0[ch[0]], v1 = z0[ch[1]], v2 = z0[ch[2]];
+            z0[id] = l0 * v0 + l1 * v1 + l2 * v2;
+            if (r >= 1) {
+                double kk = kd * inv;
+                double g0x = cp[3] - cp[5], g0y = cp[4] - cp[2];
+                double g1x = cp[5] - cp[1], g1y = cp[0] - cp[4];
+                double g2x = cp[1] - cp[3], g2y = cp[2] - cp[0];
+                z1[2 * (size_t)id] = kk * (g0x * v0 + g1x * v1 + g2x * v2);
+                z1[2 * (size_t)id + 1] = kk * (g0y * v0 + g1y * v1 + g2y * v2);
+                if (r >= 2) {
+                    const double *d0 = z1 + 2 * (size_t)ch[0], *d1 = z1 + 2 * (size_t)ch[1], *d2 = z1 + 2 * (size_t)ch[2];
+                    double *o = z2 + 3 * (size_t)id;
+                    o[0] = kk * (g0x * d0[0] + g1x * d1[0] + g2x * d2[0]);
+                    o[1] = kk * (g0x * d0[1] + g1x * d1[1] + g2x * d2[1]);
+                    o[2] = kk * (g0y * d0[1] + g1y * d1[1] + g2y * d2[1]);
                 }
             }
         }
@@ -615,17 +617,16 @@ void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int 
     const uint16_t *tp = c->top + L->top_off;
     for (int t = 0; t < L->ntop; ++t) {
         const int f = faces[tp[t] >> 6], b = tp[t] & 63;
-        const int id = d->top[f * nc + b];
+        const size_t id = (size_t)d->top[f * nc + b];
         const double a = d->top_area[f * nc + b];
-        const double *v = val + 6 * (size_t)id;
         double *o = vals + 6 * (size_t)t;
-        o[0] = a * v[0];
-        o[1] = a * v[1];
-        o[2] = a * v[2];
+        o[0] = a * z0[id];
+        o[1] = a * z1[2 * id];
+        o[2] = a * z1[2 * id + 1];
         if (nderiv >= 2) {
-            o[3] = a * v[3];
-            o[4] = a * v[4];
-            o[5] = a * v[5];
+            o[3] = a * z2[3 * id];
+            o[4] = a * z2[3 * id + 1];
+            o[5] = a * z2[3 * id + 2];
         } else {
             o[3] = o[4] = o[5] = 0.0;
         }
@@ -635,24 +636,16 @@ void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int 
     /* back to zero */
     e = c->ent + L->off;
     const int n0 = L->cnt[0] + L->cnt[1];
-    for (int i = 0; i < n0; ++i) val[6 * (size_t)(e[i] & CELLS_ID_MASK)] = 0.0;
+    for (int i = 0; i < n0; ++i) z0[e[i] & CELLS_ID_MASK] = 0.0;
     e += n0;
     for (int k = 1; k <= n; ++k) {
         const int cnt = L->cnt[1 + k];
         const int r = nderiv - (n - k);
-        if (r <= 0) {
-            for (int i = 0; i < cnt; ++i) val[6 * (size_t)e[i]] = 0.0;
-        } else if (r == 1) {
-            for (int i = 0; i < cnt; ++i) {
-                double *o = val + 6 * (size_t)e[i];
-                o[0] = o[1] = o[2] = 0.0;
-            }
-        } else {
-            for (int i = 0; i < cnt; ++i) {
-                double *o = val + 6 * (size_t)e[i];
-                o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = 0.0;
-            }
-        }
+        for (int i = 0; i < cnt; ++i) z0[e[i]] = 0.0;
+        if (r >= 1)
+            for (int i = 0; i < cnt; ++i) z1[2 * (size_t)e[i]] = z1[2 * (size_t)e[i] + 1] = 0.0;
+        if (r >= 2)
+            for (int i = 0; i < cnt; ++i) z2[3 * (size_t)e[i]] = z2[3 * (size_t)e[i] + 1] = z2[3 * (size_t)e[i] + 2] = 0.0;
         e += cnt;
     }
 }

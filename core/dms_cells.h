@@ -74,9 +74,9 @@ static inline int osdm_dms_cells_locate_tree(const int32_t *tree, int32_t root, 
     }
     return r == INT32_MIN ? -1 : -(r + 1);
 }
-int osdm_dms_cells_locate(const osdm_dms_cells *c, double u, double v);
-/* OSDM_DMS_CELL_PROGRAM or OSDM_DMS_CELL_CORE. */
-int osdm_dms_cells_leaf_kind(const osdm_dms_cells *c, int leaf);
+/* The same on a cells object; *kind gets the leaf's kind (OSDM_DMS_CELL_PROGRAM or
+ * OSDM_DMS_CELL_CORE), -1 with no leaf. */
+int osdm_dms_cells_locate(const osdm_dms_cells *c, double u, double v, int *kind);
 
 /* Evaluates leaf `leaf` (a program leaf) at the domain point x (x computed
  * from (u, v) as above): the basis functions that may be nonzero there, as

@@ -95,7 +95,8 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
             st = osdm_patch_eval(t, p, uv[2 * i], uv[2 * i + 1], nderiv, 0, control, ncomp, bz, tmp, NULL, ws, &e);
             if (st) continue;
             for (int d = 0; d < 6; ++d)
-                if (dst[d]) memcpy(dst[d] + (size_t)i * ncomp, tmp + (size_t)d * ncomp, sizeof(double) * (size_t)ncomp);
+                if (dst[d])
+                    for (int c = 0; c < ncomp; ++c) dst[d][(size_t)i * ncomp + c] = tmp[(size_t)d * ncomp + c];
         }
 #ifdef _OPENMP
 #pragma omp critical(osdm_eval_merge)

@@ -1360,32 +1360,35 @@ static int in_core_lo(const osdm_patch *P, double u, double v)
     return 1.0 - u - v > P->core_lo[0] && u > P->core_lo[1] && v > P->core_lo[2];
 }
 
-/* The compiled leaf of (u, v) (-1: none) and whether the fast path takes the point. */
-static int locate(const osdm_patch_table *t, int p, double u, double v, int force_full, int *leaf)
+/* The compiled leaf of (u, v) (-1: none; *kind its kind) and whether the fast path takes the point. */
+static int locate(const osdm_patch_table *t, int p, double u, double v, int force_full, int *leaf, int *kind)
 {
     const osdm_patch *P = &t->patch[p];
     const struct osdm_dms_cells *C = t->cells ? t->cells[p] : NULL;
-    *leaf = C && force_full != 2 ? osdm_dms_cells_locate(C, u, v) : -1;
+    *leaf = -1;
+    *kind = -1;
+    if (C && force_full != 2) *leaf = osdm_dms_cells_locate(C, u, v, kind);
     if (P->bez_off < 0) return 0;
     if (in_core_lo(P, u, v)) return 1;
-    if (C) {
-        int l = *leaf >= 0 ? *leaf : osdm_dms_cells_locate(C, u, v);
-        return l >= 0 && osdm_dms_cells_leaf_kind(C, l) == OSDM_DMS_CELL_CORE;
+    if (C && force_full == 2) {
+        int k;
+        osdm_dms_cells_locate(C, u, v, &k);
+        return k == OSDM_DMS_CELL_CORE;
     }
-    return 0;
+    return *kind == OSDM_DMS_CELL_CORE;
 }
 
 int osdm_patch_in_core(const osdm_patch_table *t, int p, double u, double v)
 {
-    int leaf;
-    return locate(t, p, u, v, 0, &leaf);
+    int leaf, kind;
+    return locate(t, p, u, v, 0, &leaf, &kind);
 }
 
 /* Chart-frame basis values of the ring faces at (u, v) into ws->vals: the k-th of *n entries
  * is ring face live[k] >> 6, basis live[k] & 63, values ws->vals[6 k ..]; every other one is 0.
  * From the compiled leaf `leaf` (a program leaf) when >= 0, else from the graph walk. */
-static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, int p, int leaf, double u, double v,
-                             int nderiv, osdm_patch_ws *ws, const uint16_t **live, int *n, osdm_error *err)
+static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, int p, int leaf, int kind, double u,
+                             double v, int nderiv, osdm_patch_ws *ws, const uint16_t **live, int *n, osdm_error *err)
 {
     const osdm_chart *ch = &t->chart[P->chart];
     if (!ws->dws[P->chart]) {
@@ -1394,7 +1397,7 @@ static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, int
     }
     const double l0 = 1.0 - u - v;
     const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
-    if (leaf >= 0 && osdm_dms_cells_leaf_kind(t->cells[p], leaf) == OSDM_DMS_CELL_PROGRAM) {
+    if (leaf >= 0 && kind == OSDM_DMS_CELL_PROGRAM) {
         osdm_dms_cells_eval(ch->dom, t->cells[p], leaf, t->ring + P->ring_off, x, nderiv, ws->vals, live, n,
                             ws->dws[P->chart]);
         return OSDM_OK;
@@ -1431,8 +1434,8 @@ static osdm_status eval_basis_spline(const osdm_patch_table *t, int p, double u,
 {
     const osdm_patch *P = &t->patch[p];
     const int nc = t->ncoef, ncv = P->ncv;
-    int leaf;
-    if (locate(t, p, u, v, force_full, &leaf) && !force_full) {
+    int leaf, kind;
+    if (locate(t, p, u, v, force_full, &leaf, &kind) && !force_full) {
         double B[6 * PT_MAXC];
         bernstein_eval(t, u, v, nderiv, B);
         const double *S = t->bezier + P->bez_off;
@@ -1451,7 +1454,7 @@ static osdm_status eval_basis_spline(const osdm_patch_table *t, int p, double u,
     }
     const uint16_t *live;
     int nlive;
-    osdm_status s = eval_ring(t, P, p, leaf, u, v, nderiv, ws, &live, &nlive, err);
+    osdm_status s = eval_ring(t, P, p, leaf, kind, u, v, nderiv, ws, &live, &nlive, err);
     if (s) return s;
     const unsigned short *map = t->cvmap + (size_t)P->ring_off * nc;
     const int rows = nderiv == 0 ? 1 : (nderiv == 1 ? 3 : 6);
@@ -1537,8 +1540,8 @@ static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, doubl
      * size instead of the data's magnitude. */
     const double *ref = control + (size_t)t->cv[P->cv_off] * ncomp;
     memset(out, 0, sizeof(double) * 6 * (size_t)ncomp);
-    int leaf;
-    if (locate(t, p, u, v, force_full, &leaf) && !force_full) {
+    int leaf, kind;
+    if (locate(t, p, u, v, force_full, &leaf, &kind) && !force_full) {
         double B[6 * PT_MAXC];
         bernstein_eval(t, u, v, nderiv, B);
         if (bez) {
@@ -1564,16 +1567,37 @@ static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, doubl
     }
     const uint16_t *live;
     int nlive;
-    osdm_status s = eval_ring(t, P, p, leaf, u, v, nderiv, ws, &live, &nlive, err);
+    osdm_status s = eval_ring(t, P, p, leaf, kind, u, v, nderiv, ws, &live, &nlive, err);
     if (s) return s;
     const osdm_chart *ch = &t->chart[P->chart];
     const int *rl = t->ring + P->ring_off;
-    for (int k = 0; k < nlive; ++k) {
-        const double *val = ws->vals + (size_t)k * 6;
-        if (val[0] == 0 && val[1] == 0 && val[2] == 0 && val[3] == 0 && val[4] == 0 && val[5] == 0) continue;
-        const double *cb = control + (size_t)ch->cp[(size_t)rl[live[k] >> 6] * nc + (live[k] & 63)] * ncomp;
-        for (int d = 0; d < rows; ++d)
-            for (int c = 0; c < ncomp; ++c) out[d * ncomp + c] += val[d] * (cb[c] - ref[c]);
+    if (ncomp == 3 && rows == 3) { /* the common case, unrolled (the same sums) */
+        const double r0 = ref[0], r1 = ref[1], r2 = ref[2];
+        double o[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+        for (int k = 0; k < nlive; ++k) {
+            const double *val = ws->vals + (size_t)k * 6;
+            if (val[0] == 0 && val[1] == 0 && val[2] == 0) continue;
+            const double *cb = control + (size_t)ch->cp[(size_t)rl[live[k] >> 6] * nc + (live[k] & 63)] * 3;
+            const double d0 = cb[0] - r0, d1 = cb[1] - r1, d2 = cb[2] - r2;
+            o[0] += val[0] * d0;
+            o[1] += val[0] * d1;
+            o[2] += val[0] * d2;
+            o[3] += val[1] * d0;
+            o[4] += val[1] * d1;
+            o[5] += val[1] * d2;
+            o[6] += val[2] * d0;
+            o[7] += val[2] * d1;
+            o[8] += val[2] * d2;
+        }
+        memcpy(out, o, sizeof o);
+    } else {
+        for (int k = 0; k < nlive; ++k) {
+            const double *val = ws->vals + (size_t)k * 6;
+            if (val[0] == 0 && val[1] == 0 && val[2] == 0 && val[3] == 0 && val[4] == 0 && val[5] == 0) continue;
+            const double *cb = control + (size_t)ch->cp[(size_t)rl[live[k] >> 6] * nc + (live[k] & 63)] * ncomp;
+            for (int d = 0; d < rows; ++d)
+                for (int c = 0; c < ncomp; ++c) out[d * ncomp + c] += val[d] * (cb[c] - ref[c]);
+        }
     }
     for (int c = 0; c < ncomp; ++c) out[c] += ref[c];
     chart_to_uv(P->e, nderiv, out, (size_t)ncomp, ncomp);
