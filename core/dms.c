@@ -16,7 +16,6 @@
 /* Node under construction (doubles, before rounding the box). */
 typedef struct build_rec {
     dms_node nd;
-    dms_coef co;
     double bb[4];
     double hull[3 * DMS_MAX_LOCAL]; /* (nx, ny, c): outward unit normal, n . u <= c inside */
     int nhull;
@@ -135,9 +134,6 @@ static int append_node(builder *b, const build_rec *rec, const node_key *k)
         dms_node *nn = realloc(d->nodes, (size_t)ncap * sizeof *nn);
         if (!nn) return -1;
         d->nodes = nn;
-        dms_coef *nc = realloc(d->coefs, (size_t)ncap * sizeof *nc);
-        if (!nc) return -1;
-        d->coefs = nc;
         node_key *nk = realloc(b->keys, (size_t)ncap * sizeof *nk);
         if (!nk) return -1;
         b->keys = nk;
@@ -152,7 +148,6 @@ static int append_node(builder *b, const build_rec *rec, const node_key *k)
     d->nodes[idx].bb[1] = round_up(rec->bb[1]);
     d->nodes[idx].bb[2] = round_down(rec->bb[2]);
     d->nodes[idx].bb[3] = round_up(rec->bb[3]);
-    d->coefs[idx] = rec->co;
     if (rec->nhull > 0) {
         if (d->nhull + rec->nhull > d->hull_cap) {
             int ncap = d->hull_cap ? 2 * d->hull_cap : 1024;
@@ -163,8 +158,8 @@ static int append_node(builder *b, const build_rec *rec, const node_key *k)
             d->hull_cap = ncap;
         }
         memcpy(d->hull + 3 * (size_t)d->nhull, rec->hull, (size_t)rec->nhull * 3 * sizeof(double));
-        d->coefs[idx].hull_off = d->nhull;
-        d->coefs[idx].hull_n = rec->nhull;
+        d->nodes[idx].hull_off = d->nhull;
+        d->nodes[idx].hull_n = rec->nhull;
         d->nhull += rec->nhull;
     }
     b->keys[idx] = *k;
@@ -275,19 +270,22 @@ static int build_node(builder *b, const node_key *k)
         int o = osdm_orient2d_sign(pts, pts + 2, pts + 4);
         if (a2 > 0.0 && o != 0) {
             /* store counter-clockwise: the half-open test is the same (side() is antisymmetric) */
-            memcpy(rec.co.p, pts, 2 * sizeof(double));
-            memcpy(rec.co.p + 2, pts + (o > 0 ? 2 : 4), 2 * sizeof(double));
-            memcpy(rec.co.p + 4, pts + (o > 0 ? 4 : 2), 2 * sizeof(double));
-            rec.co.p[6] = 2.0 / a2;
+            nd->w[0] = ids[0];
+            nd->w[1] = ids[o > 0 ? 1 : 2];
+            nd->w[2] = ids[o > 0 ? 2 : 1];
+            nd->inv = 2.0 / a2;
         } else {
             nd->k = -1;
         }
     } else {
         int w[3];
+        double lc[OSDM_SIMPLEX_NCOEF];
         if (osdm_simplex_choose_w(pts, cl, m, OSDM_SIMPLEX_W_CLOUDS, w) != 0 ||
-            osdm_simplex_lambda_coefs(pts + 2 * w[0], pts + 2 * w[1], pts + 2 * w[2], rec.co.p) != 0) {
+            osdm_simplex_lambda_coefs(pts + 2 * w[0], pts + 2 * w[1], pts + 2 * w[2], lc) != 0) {
             nd->k = -1;
         } else {
+            for (int j = 0; j < 3; ++j) nd->w[j] = ids[w[j]];
+            nd->inv = lc[6];
             rec.nhull = hull_lines(pts, m, rec.hull);
             for (int j = 0; j < 3; ++j) {
                 node_key ck = key_remove(k, n, ids[w[j]]);
@@ -311,7 +309,6 @@ void osdm_dms_domain_destroy(osdm_dms_domain *d)
     free(d->faces);
     free(d->knots);
     free(d->nodes);
-    free(d->coefs);
     free(d->hull);
     free(d->top);
     free(d->top_area);
@@ -438,6 +435,15 @@ osdm_status osdm_dms_domain_create(const osdm_dms_desc *desc, osdm_dms_domain **
         osdm_dms_domain_destroy(d);
         return osdm_fail(err, b.status, "dms: out of memory while compiling the basis");
     }
+    /* one node per cache line */
+    dms_node *al = aligned_alloc(64, ((size_t)d->nnodes + 1) * sizeof *al);
+    if (!al) {
+        osdm_dms_domain_destroy(d);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "dms: out of memory");
+    }
+    if (d->nnodes) memcpy(al, d->nodes, (size_t)d->nnodes * sizeof *al);
+    free(d->nodes);
+    d->nodes = al;
     *out = d;
     return OSDM_OK;
 }
@@ -448,7 +454,7 @@ int osdm_dms_num_verts(const osdm_dms_domain *d) { return d->nv; }
 int osdm_dms_num_nodes(const osdm_dms_domain *d) { return d->nnodes; }
 size_t osdm_dms_graph_bytes(const osdm_dms_domain *d)
 {
-    return (size_t)d->nnodes * (sizeof(dms_node) + sizeof(dms_coef)) +
+    return (size_t)d->nnodes * sizeof(dms_node) +
            (size_t)d->nhull * 3 * sizeof(double) +
            (size_t)d->nf * d->ncoef * (sizeof(int) + sizeof(double));
 }
@@ -525,7 +531,7 @@ void osdm_dms_workspace_destroy(osdm_dms_workspace *ws)
 
 typedef struct eval_ctx {
     const dms_node *nodes;
-    const dms_coef *coefs;
+    const double *knots;
     const double *hull;
     uint32_t *stamp;
     double *val;
@@ -553,16 +559,17 @@ static const double *eval_node(const eval_ctx *e, int id)
         zero6(out);
         return out;
     }
-    const dms_coef *co = e->coefs + id;
     if (nd->k == 0) {
         zero6(out);
-        if (osdm_simplex_halfopen_inside_ccw(co->p, co->p + 2, co->p + 4, e->u)) out[0] = co->p[6];
+        if (osdm_simplex_halfopen_inside_ccw(e->knots + 2 * (size_t)nd->w[0], e->knots + 2 * (size_t)nd->w[1],
+                                             e->knots + 2 * (size_t)nd->w[2], e->u))
+            out[0] = nd->inv;
         return out;
     }
     /* outside the convex hull of S (by more than rounding): identically 0 */
-    const double *hl = e->hull + 3 * (size_t)co->hull_off;
+    const double *hl = e->hull + 3 * (size_t)nd->hull_off;
     const double slack = 1e-12 * (fabs(x) + fabs(y));
-    for (int i = 0; i < co->hull_n; ++i, hl += 3)
+    for (int i = 0; i < nd->hull_n; ++i, hl += 3)
         if (hl[0] * x + hl[1] * y - hl[2] > slack + 1e-12 * fabs(hl[2])) {
             zero6(out);
             return out;
@@ -570,7 +577,9 @@ static const double *eval_node(const eval_ctx *e, int id)
     const double *c0 = eval_node(e, nd->child[0]);
     const double *c1 = eval_node(e, nd->child[1]);
     const double *c2 = eval_node(e, nd->child[2]);
-    osdm_simplex_combine(co->p, nd->k, e->u, e->nderiv, c0, c1, c2, out);
+    double cf[OSDM_SIMPLEX_NCOEF];
+    dms_node_coefs(e->knots, nd, cf);
+    osdm_simplex_combine(cf, nd->k, e->u, e->nderiv, c0, c1, c2, out);
     return out;
 }
 
@@ -581,7 +590,7 @@ static void begin_eval(osdm_dms_workspace *ws, eval_ctx *e, const double u[2], i
         ws->cur = 1;
     }
     e->nodes = ws->d->nodes;
-    e->coefs = ws->d->coefs;
+    e->knots = ws->d->knots;
     e->hull = ws->d->hull;
     e->stamp = ws->stamp;
     e->val = ws->val;

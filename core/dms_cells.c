@@ -221,7 +221,9 @@ static void classify(osdm_dms_cells_scratch *s, const cell_list *P, const double
     for (int i = 0; i < P->n0; ++i) {
         uint32_t id = P->k0[i] & CELLS_ID_MASK;
         unsigned mask = P->k0[i] >> CELLS_ID_BITS, nm;
-        if (!k0_classify(d->coefs[id].p, mask, X, nX, s->margin, &nm)) continue;
+        double p[7];
+        dms_node_coefs(d->knots, d->nodes + id, p);
+        if (!k0_classify(p, mask, X, nX, s->margin, &nm)) continue;
         C->k0[C->n0++] = id | (uint32_t)nm << CELLS_ID_BITS;
         s->stamp[id] = cur;
         if (nm) {
@@ -530,8 +532,10 @@ static inline int side_pos_filtered(const double *a, const double *b, const doub
 }
 
 /* The values of one degree-0 node with the edges of mask m to test. */
-static inline double k0_value(const double *p, uint32_t m, const double x[2])
+static inline double k0_value(const dms_node *nd, const double *kn, uint32_t m, const double x[2])
 {
+    const double *a = kn + 2 * (size_t)nd->w[0], *b = kn + 2 * (size_t)nd->w[1], *c = kn + 2 * (size_t)nd->w[2];
+    const double p[6] = {a[0], a[1], b[0], b[1], c[0], c[1]};
     int s0, s1, s2;
     int i0 = side_pos_filtered(p, p + 2, x, &s0);
     int i1 = side_pos_filtered(p + 2, p + 4, x, &s1);
@@ -546,7 +550,7 @@ static inline double k0_value(const double *p, uint32_t m, const double x[2])
         if (in && (m & 2u) && osdm_simplex_side(p + 2, p + 4, x) <= 0) in = 0;
         if (in && (m & 4u) && osdm_simplex_side(p + 4, p, x) <= 0) in = 0;
     }
-    return p[6] * (double)in;
+    return nd->inv * (double)in;
 }
 
 /* The zero invariant: ws->zval holds 0 wherever no evaluation is running, so
@@ -565,17 +569,17 @@ void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int 
     const uint32_t *e = c->ent + L->off;
     const size_t N1 = (size_t)d->nnodes + 1;
     double *z0 = ws->zval, *z1 = z0 + N1, *z2 = z0 + 3 * N1;
-    const dms_coef *co = d->coefs;
     const dms_node *nodes = d->nodes;
+    const double *kn = d->knots;
     const int n = d->n, nc = d->ncoef;
     const double x0 = x[0], x1 = x[1];
     /* degree 0: constant on the leaf */
-    for (int i = 0; i < L->cnt[0]; ++i) z0[e[i]] = co[e[i]].p[6];
+    for (int i = 0; i < L->cnt[0]; ++i) z0[e[i]] = nodes[e[i]].inv;
     e += L->cnt[0];
     /* degree 0: the edge tests the leaf leaves open */
     for (int i = 0; i < L->cnt[1]; ++i) {
         const uint32_t id = e[i] & CELLS_ID_MASK, m = e[i] >> CELLS_ID_BITS;
-        z0[id] = k0_value(co[id].p, m, x);
+        z0[id] = k0_value(nodes + id, kn, m, x);
     }
     e += L->cnt[1];
     for (int k = 1; k <= n; ++k) {
@@ -584,9 +588,11 @@ void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int 
         const double kd = (double)k;
         for (int i = 0; i < cnt; ++i) {
             const uint32_t id = e[i];
-            const int *ch = nodes[id].child;
-            const double *cp = co[id].p;
-            const double inv = cp[6];
+            const dms_node *nd = nodes + id;
+            const int *ch = nd->child;
+            const double *pa = kn + 2 * (size_t)nd->w[0], *pb = kn + 2 * (size_t)nd->w[1], *pc = kn + 2 * (size_t)nd->w[2];
+            const double cp[6] = {pa[0], pa[1], pb[0], pb[1], pc[0], pc[1]};
+            const double inv = nd->inv;
             double ax = cp[0] - x0, ay = cp[1] - x1;
             double bx = cp[2] - x0, by = cp[3] - x1;
             double cx = cp[4] - x0, cy = cp[5] - x1;

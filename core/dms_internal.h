@@ -9,20 +9,34 @@
 #include "dms.h"
 #include "simplex.h"
 
-/* One simplex spline M(u|S) of the graph, split in the part every visit reads
- * (32 bytes: the box test and the links) and the part only evaluated nodes read. */
+/* One simplex spline M(u|S) of the graph: one cache line (the array is
+ * 64-byte aligned). The corners of W (k > 0) or of the triangle (k == 0,
+ * counter-clockwise) are knot ids into the domain's knot array, so that the
+ * knot coordinates the recurrence reads are those few of one neighbourhood. */
 typedef struct dms_node {
     float bb[4];     /* xmin, xmax, ymin, ymax of S, rounded outwards */
     int child[3];    /* k > 0: node of S \ w_j */
     int k;           /* degree, -1 for a node that is identically 0 */
+    int w[3];        /* k > 0: W (osdm_simplex_lambda_coefs's w0, w1, w2); k == 0: the corners */
+    int hull_off;    /* k > 0: edges hull[hull_off .. hull_off + hull_n - 1] of the convex hull of S */
+    double inv;      /* k > 0: 1 / D of osdm_simplex_lambda_coefs; k == 0: 1 / area */
+    int hull_n;
+    int pad_;
 } dms_node;
 
-typedef struct dms_coef {
-    double p[OSDM_SIMPLEX_NCOEF]; /* k > 0: lambda coefficients (simplex_lambda_coefs);
-                                     k == 0: the corners, counter-clockwise, then 1 / area */
-    int hull_off;    /* k > 0: edges hull[hull_off .. hull_off + hull_n - 1] of the convex hull of S */
-    int hull_n;
-} dms_coef;
+/* The coefficients of osdm_simplex_lambda_coefs (k > 0) or the corners and
+ * 1 / area (k == 0) of node nd. */
+static inline void dms_node_coefs(const double *knots, const dms_node *nd, double c[7])
+{
+    const double *a = knots + 2 * (size_t)nd->w[0], *b = knots + 2 * (size_t)nd->w[1], *e = knots + 2 * (size_t)nd->w[2];
+    c[0] = a[0];
+    c[1] = a[1];
+    c[2] = b[0];
+    c[3] = b[1];
+    c[4] = e[0];
+    c[5] = e[1];
+    c[6] = nd->inv;
+}
 
 #define DMS_MAX_LOCAL (3 * (OSDM_DMS_MAX_DEGREE + 1))
 
@@ -32,8 +46,7 @@ struct osdm_dms_domain {
     int *faces;      /* 3 nf */
     double *knots;   /* 2 nv (n+1): all t_{v,j}, j = 0..n */
     int nnodes;
-    dms_node *nodes;
-    dms_coef *coefs;
+    dms_node *nodes; /* 64-byte aligned */
     double *hull;    /* 3 per hull edge */
     int nhull, hull_cap;
     int *top;        /* nf ncoef: node of V^I_beta */

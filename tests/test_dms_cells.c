@@ -1,0 +1,147 @@
+/* test_dms_cells.c: the compiled per-cell evaluation (core/dms_cells.h, used by
+ * osdm_patch_eval / osdm_patch_eval_basis) against the plain DMS graph walk
+ * (force_full = 2), on every patch of torus.off and of eight.off (whose fill
+ * patches near the singular points must keep working): random points of every
+ * face, points of a lattice (on edges, corners and knot-free lines, where the
+ * half-open rule decides), basis weights and values with derivatives up to
+ * second order, each of nderiv 0, 1, 2. The compiled program computes the
+ * graph walk's arithmetic, so the agreement asked for (1e-12) is loose; the
+ * fast path (the core polynomial, now also on compiled core cells) is held to
+ * the same bound. Also: every patch is compiled, and most points go through
+ * the compiled cells. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "dms_cells.h"
+#include "spline_testutil.h"
+
+#define TOL 1e-12
+
+typedef struct counts {
+    long points, compiled, core, checked;
+    double worst, worst_compiled;
+} counts;
+
+/* Relative difference of two weight/value blocks of `len` doubles: max |a - b| / max(1, max |b|). */
+static double rel_diff(const double *a, const double *b, int len)
+{
+    double mx = 1.0, md = 0.0;
+    for (int i = 0; i < len; ++i) {
+        if (fabs(b[i]) > mx) mx = fabs(b[i]);
+        double d = fabs(a[i] - b[i]);
+        if (!(d <= md)) md = d; /* NaN propagates */
+    }
+    return md / mx;
+}
+
+static void check_point(st_spline *c, int p, double u, double v, counts *cnt)
+{
+    const osdm_patch_table *pt = c->pt;
+    const int ncv = pt->patch[p].ncv;
+    double *w0 = malloc(sizeof(double) * 6 * (size_t)ncv), *w1 = malloc(sizeof(double) * 6 * (size_t)ncv);
+    double *w2 = malloc(sizeof(double) * 6 * (size_t)ncv);
+    assert_non_null(w0);
+    assert_non_null(w1);
+    assert_non_null(w2);
+    osdm_error err = {OSDM_OK, ""};
+    int kind = -1;
+    if (pt->cells && pt->cells[p]) {
+        int leaf = osdm_dms_cells_locate(pt->cells[p], u, v, &kind);
+        if (leaf >= 0) cnt->compiled++;
+        if (kind == OSDM_DMS_CELL_CORE) cnt->core++;
+    }
+    cnt->points++;
+    for (int nd = 0; nd <= 2; ++nd) {
+        const int rows = nd == 0 ? 1 : (nd == 1 ? 3 : 6);
+        /* basis weights: compiled recurrence (1), fastest (0), plain walk (2) */
+        assert_int_equal(osdm_patch_eval_basis(pt, p, u, v, nd, 2, w2, NULL, c->ws, &err), OSDM_OK);
+        assert_int_equal(osdm_patch_eval_basis(pt, p, u, v, nd, 1, w1, NULL, c->ws, &err), OSDM_OK);
+        assert_int_equal(osdm_patch_eval_basis(pt, p, u, v, nd, 0, w0, NULL, c->ws, &err), OSDM_OK);
+        for (int d = 0; d < rows; ++d) {
+            double e1 = rel_diff(w1 + (size_t)d * ncv, w2 + (size_t)d * ncv, ncv);
+            double e0 = rel_diff(w0 + (size_t)d * ncv, w2 + (size_t)d * ncv, ncv);
+            if (e1 > cnt->worst_compiled) cnt->worst_compiled = e1;
+            if (e1 > cnt->worst) cnt->worst = e1;
+            if (e0 > cnt->worst) cnt->worst = e0;
+            if (e1 > TOL || e0 > TOL)
+                fail_msg("patch %d (u, v) = (%.17g, %.17g) nderiv %d row %d: compiled %.3g, fast %.3g vs the graph walk", p,
+                         u, v, nd, d, e1, e0);
+        }
+        /* values on control data */
+        double o0[18], o1[18], o2[18];
+        assert_int_equal(osdm_patch_eval(pt, p, u, v, nd, 2, c->ctrl, 3, NULL, o2, NULL, c->ws, &err), OSDM_OK);
+        assert_int_equal(osdm_patch_eval(pt, p, u, v, nd, 1, c->ctrl, 3, NULL, o1, NULL, c->ws, &err), OSDM_OK);
+        assert_int_equal(osdm_patch_eval(pt, p, u, v, nd, 0, c->ctrl, 3, NULL, o0, NULL, c->ws, &err), OSDM_OK);
+        double e1 = rel_diff(o1, o2, 3 * rows), e0 = rel_diff(o0, o2, 3 * rows);
+        if (e1 > cnt->worst_compiled) cnt->worst_compiled = e1;
+        if (e1 > cnt->worst) cnt->worst = e1;
+        if (e0 > cnt->worst) cnt->worst = e0;
+        if (e1 > TOL || e0 > TOL)
+            fail_msg("patch %d (u, v) = (%.17g, %.17g) nderiv %d: values compiled %.3g, fast %.3g vs the graph walk", p, u,
+                     v, nd, e1, e0);
+        cnt->checked++;
+    }
+    free(w0);
+    free(w1);
+    free(w2);
+}
+
+static void check_mesh(const char *name, int random_per_face, int lattice)
+{
+    osdm_mesh *m = st_load_shared(name);
+    assert_non_null(m);
+    st_spline c;
+    assert_int_equal(st_build(&c, m, 3, 0), 0);
+    const osdm_patch_table *pt = c.pt;
+    assert_true(pt->npatches > 0);
+    assert_non_null(pt->cells);
+    int nfill = 0;
+    for (int p = 0; p < pt->npatches; ++p) {
+        assert_non_null(pt->cells[p]);
+        assert_true(osdm_dms_cells_num_leaves(pt->cells[p]) >= 1);
+        nfill += pt->patch[p].fillp >= 0;
+    }
+    counts cnt = {0, 0, 0, 0, 0.0, 0.0};
+    st_rng r = {12345};
+    for (int p = 0; p < pt->npatches; ++p) {
+        for (int i = 0; i < random_per_face; ++i) {
+            double u, v;
+            st_rnd_uv(&r, 0.0, &u, &v);
+            check_point(&c, p, u, v, &cnt);
+        }
+        for (int j = 0; j <= lattice; ++j)
+            for (int i = 0; i + j <= lattice; ++i) check_point(&c, p, (double)i / lattice, (double)j / lattice, &cnt);
+    }
+    print_message("%s: %d patches (%d fill), %ld points, %.1f %% compiled, %.1f %% core cells, worst relative "
+                  "difference %.3g (compiled recurrence alone %.3g)\n",
+                  name, pt->npatches, nfill, cnt.points, 100.0 * cnt.compiled / cnt.points, 100.0 * cnt.core / cnt.points,
+                  cnt.worst, cnt.worst_compiled);
+    assert_true(cnt.compiled > cnt.points * 9 / 10);
+    if (!strcmp(name, "eight.off")) assert_true(nfill > 0);
+    st_free(&c);
+    osdm_mesh_destroy(m);
+}
+
+static void test_torus(void **state)
+{
+    (void)state;
+    check_mesh("torus.off", 6, 5);
+}
+
+static void test_eight(void **state)
+{
+    (void)state;
+    check_mesh("eight.off", 6, 5);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_torus),
+        cmocka_unit_test(test_eight),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
