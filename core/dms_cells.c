@@ -42,6 +42,10 @@ struct osdm_dms_cells {
     cells_leaf *leaf;
     uint32_t *ent;
     uint16_t *top;
+    int nbasis;         /* nfaces * ncoef */
+    int32_t *bnode;     /* nbasis: graph node of basis (i, beta) */
+    double *barea;      /* nbasis: its factor area(Delta) */
+    int32_t *bcp;       /* nbasis: its control point (osdm_dms_cells_create's basis_cp) */
 };
 
 /* The nodes live on one cell: degree-0 nodes with the edges still to test in
@@ -406,8 +410,8 @@ static int32_t build_cell(osdm_dms_cells_scratch *s, double u0, double v0, doubl
 }
 
 osdm_status osdm_dms_cells_create(const osdm_dms_domain *d, int nfaces, const int *faces, const double q[6],
-                                  const double *core_uv, osdm_dms_cells_scratch *s, osdm_dms_cells **out,
-                                  osdm_error *err)
+                                  const double *core_uv, const int *basis_cp, osdm_dms_cells_scratch *s,
+                                  osdm_dms_cells **out, osdm_error *err)
 {
     *out = NULL;
     if (!d || !faces || nfaces < 1 || !s) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "cells: bad arguments");
@@ -470,7 +474,11 @@ osdm_status osdm_dms_cells_create(const osdm_dms_domain *d, int nfaces, const in
     c->leaf = malloc(sizeof(cells_leaf) * (size_t)(s->nleaves + 1));
     c->ent = malloc(sizeof(uint32_t) * (size_t)(s->nent + 1));
     c->top = malloc(sizeof(uint16_t) * (size_t)(s->ntopout + 1));
-    if (!c->tree || !c->leaf || !c->ent || !c->top) {
+    c->nbasis = nfaces * nc;
+    c->bnode = malloc(sizeof(int32_t) * (size_t)c->nbasis);
+    c->barea = malloc(sizeof(double) * (size_t)c->nbasis);
+    c->bcp = malloc(sizeof(int32_t) * (size_t)c->nbasis);
+    if (!c->tree || !c->leaf || !c->ent || !c->top || !c->bnode || !c->barea || !c->bcp) {
         osdm_dms_cells_destroy(c);
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "cells: out of memory");
     }
@@ -478,6 +486,13 @@ osdm_status osdm_dms_cells_create(const osdm_dms_domain *d, int nfaces, const in
     if (s->nleaves) memcpy(c->leaf, s->leaf, sizeof(cells_leaf) * (size_t)s->nleaves);
     if (s->nent) memcpy(c->ent, s->ent, sizeof(uint32_t) * (size_t)s->nent);
     if (s->ntopout) memcpy(c->top, s->top, sizeof(uint16_t) * (size_t)s->ntopout);
+    for (int i = 0; i < nfaces; ++i)
+        for (int b = 0; b < nc; ++b) {
+            const int id = d->top[faces[i] * nc + b];
+            c->bnode[i * nc + b] = id >= 0 ? id : 0; /* a dead basis is never listed */
+            c->barea[i * nc + b] = d->top_area[faces[i] * nc + b];
+            c->bcp[i * nc + b] = basis_cp ? basis_cp[i * nc + b] : -1;
+        }
     *out = c;
     s->st[0] += 1; s->st[1] += c->nleaves;
     for (int l = 0; l < c->nleaves; ++l) {
@@ -498,6 +513,9 @@ void osdm_dms_cells_destroy(osdm_dms_cells *c)
     free(c->leaf);
     free(c->ent);
     free(c->top);
+    free(c->bnode);
+    free(c->barea);
+    free(c->bcp);
     free(c);
 }
 
@@ -505,7 +523,8 @@ size_t osdm_dms_cells_bytes(const osdm_dms_cells *c)
 {
     if (!c) return 0;
     return sizeof *c + sizeof(int32_t) * 4 * (size_t)c->ntree + sizeof(cells_leaf) * (size_t)c->nleaves +
-           sizeof(uint32_t) * (size_t)c->nent + sizeof(uint16_t) * (size_t)c->ntop;
+           sizeof(uint32_t) * (size_t)c->nent + sizeof(uint16_t) * (size_t)c->ntop +
+           (2 * sizeof(int32_t) + sizeof(double)) * (size_t)c->nbasis;
 }
 
 int osdm_dms_cells_num_leaves(const osdm_dms_cells *c) { return c ? c->nleaves : 0; }
@@ -561,17 +580,13 @@ static inline double k0_value(const dms_node *nd, const double *kn, uint32_t m, 
  * needs only the values of its children (simplex.h), so lower derivatives of
  * lower nodes are never read; what is computed is computed with the
  * arithmetic of osdm_simplex_combine (the graph walk's). */
-void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int leaf, const int *faces,
-                         const double x[2], int nderiv, double *vals, const uint16_t **top, int *ntop,
-                         osdm_dms_workspace *ws)
+static inline void run_program(const osdm_dms_domain *d, const osdm_dms_cells *c, const cells_leaf *L,
+                               const double x[2], int nderiv, double *z0, double *z1, double *z2)
 {
-    const cells_leaf *L = &c->leaf[leaf];
     const uint32_t *e = c->ent + L->off;
-    const size_t N1 = (size_t)d->nnodes + 1;
-    double *z0 = ws->zval, *z1 = z0 + N1, *z2 = z0 + 3 * N1;
     const dms_node *nodes = d->nodes;
     const double *kn = d->knots;
-    const int n = d->n, nc = d->ncoef;
+    const int n = d->n;
     const double x0 = x[0], x1 = x[1];
     /* degree 0: constant on the leaf */
     for (int i = 0; i < L->cnt[0]; ++i) z0[e[i]] = nodes[e[i]].inv;
@@ -619,12 +634,41 @@ void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int 
         }
         e += cnt;
     }
-    /* the basis functions */
+}
+
+static inline void restore_zero(const osdm_dms_domain *d, const osdm_dms_cells *c, const cells_leaf *L, int nderiv,
+                                double *z0, double *z1, double *z2)
+{
+    const int n = d->n;
+    const uint32_t *e = c->ent + L->off;
+    const int n0 = L->cnt[0] + L->cnt[1];
+    for (int i = 0; i < n0; ++i) z0[e[i] & CELLS_ID_MASK] = 0.0;
+    e += n0;
+    for (int k = 1; k <= n; ++k) {
+        const int cnt = L->cnt[1 + k];
+        const int r = nderiv - (n - k);
+        for (int i = 0; i < cnt; ++i) z0[e[i]] = 0.0;
+        if (r >= 1)
+            for (int i = 0; i < cnt; ++i) z1[2 * (size_t)e[i]] = z1[2 * (size_t)e[i] + 1] = 0.0;
+        if (r >= 2)
+            for (int i = 0; i < cnt; ++i) z2[3 * (size_t)e[i]] = z2[3 * (size_t)e[i] + 1] = z2[3 * (size_t)e[i] + 2] = 0.0;
+        e += cnt;
+    }
+}
+
+void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int leaf, const double x[2], int nderiv,
+                         double *vals, const uint16_t **top, int *ntop, osdm_dms_workspace *ws)
+{
+    const cells_leaf *L = &c->leaf[leaf];
+    const size_t N1 = (size_t)d->nnodes + 1;
+    double *z0 = ws->zval, *z1 = z0 + N1, *z2 = z0 + 3 * N1;
+    run_program(d, c, L, x, nderiv, z0, z1, z2);
     const uint16_t *tp = c->top + L->top_off;
+    const int nc = d->ncoef;
     for (int t = 0; t < L->ntop; ++t) {
-        const int f = faces[tp[t] >> 6], b = tp[t] & 63;
-        const size_t id = (size_t)d->top[f * nc + b];
-        const double a = d->top_area[f * nc + b];
+        const int ib = (tp[t] >> 6) * nc + (tp[t] & 63);
+        const size_t id = (size_t)c->bnode[ib];
+        const double a = c->barea[ib];
         double *o = vals + 6 * (size_t)t;
         o[0] = a * z0[id];
         o[1] = a * z1[2 * id];
@@ -639,19 +683,59 @@ void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int 
     }
     *top = tp;
     *ntop = L->ntop;
-    /* back to zero */
-    e = c->ent + L->off;
-    const int n0 = L->cnt[0] + L->cnt[1];
-    for (int i = 0; i < n0; ++i) z0[e[i] & CELLS_ID_MASK] = 0.0;
-    e += n0;
-    for (int k = 1; k <= n; ++k) {
-        const int cnt = L->cnt[1 + k];
-        const int r = nderiv - (n - k);
-        for (int i = 0; i < cnt; ++i) z0[e[i]] = 0.0;
-        if (r >= 1)
-            for (int i = 0; i < cnt; ++i) z1[2 * (size_t)e[i]] = z1[2 * (size_t)e[i] + 1] = 0.0;
-        if (r >= 2)
-            for (int i = 0; i < cnt; ++i) z2[3 * (size_t)e[i]] = z2[3 * (size_t)e[i] + 1] = z2[3 * (size_t)e[i] + 2] = 0.0;
-        e += cnt;
+    restore_zero(d, c, L, nderiv, z0, z1, z2);
+}
+
+void osdm_dms_cells_eval_data(const osdm_dms_domain *d, const osdm_dms_cells *c, int leaf, const double x[2],
+                              int nderiv, const double *control, int ncomp, const double *ref, double *out,
+                              osdm_dms_workspace *ws)
+{
+    const cells_leaf *L = &c->leaf[leaf];
+    const size_t N1 = (size_t)d->nnodes + 1;
+    double *z0 = ws->zval, *z1 = z0 + N1, *z2 = z0 + 3 * N1;
+    run_program(d, c, L, x, nderiv, z0, z1, z2);
+    const uint16_t *tp = c->top + L->top_off;
+    const int nc = d->ncoef;
+    const int rows = nderiv == 0 ? 1 : (nderiv == 1 ? 3 : 6);
+    if (ncomp == 3 && nderiv == 1) { /* the common case, unrolled */
+        const double r0 = ref[0], r1 = ref[1], r2 = ref[2];
+        double o[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+        for (int t = 0; t < L->ntop; ++t) {
+            const int ib = (tp[t] >> 6) * nc + (tp[t] & 63);
+            const size_t id = (size_t)c->bnode[ib];
+            const double a = c->barea[ib];
+            const double v0 = a * z0[id], v1 = a * z1[2 * id], v2 = a * z1[2 * id + 1];
+            if (v0 == 0 && v1 == 0 && v2 == 0) continue;
+            const double *cb = control + (size_t)c->bcp[ib] * 3;
+            const double e0 = cb[0] - r0, e1 = cb[1] - r1, e2 = cb[2] - r2;
+            o[0] += v0 * e0;
+            o[1] += v0 * e1;
+            o[2] += v0 * e2;
+            o[3] += v1 * e0;
+            o[4] += v1 * e1;
+            o[5] += v1 * e2;
+            o[6] += v2 * e0;
+            o[7] += v2 * e1;
+            o[8] += v2 * e2;
+        }
+        for (int i = 0; i < 9; ++i) out[i] = o[i];
+    } else {
+        for (int i = 0; i < rows * ncomp; ++i) out[i] = 0.0;
+        for (int t = 0; t < L->ntop; ++t) {
+            const int ib = (tp[t] >> 6) * nc + (tp[t] & 63);
+            const size_t id = (size_t)c->bnode[ib];
+            const double a = c->barea[ib];
+            double v[6] = {a * z0[id], a * z1[2 * id], a * z1[2 * id + 1], 0, 0, 0};
+            if (nderiv >= 2) {
+                v[3] = a * z2[3 * id];
+                v[4] = a * z2[3 * id + 1];
+                v[5] = a * z2[3 * id + 2];
+            }
+            if (v[0] == 0 && v[1] == 0 && v[2] == 0 && v[3] == 0 && v[4] == 0 && v[5] == 0) continue;
+            const double *cb = control + (size_t)c->bcp[ib] * ncomp;
+            for (int r = 0; r < rows; ++r)
+                for (int k = 0; k < ncomp; ++k) out[r * ncomp + k] += v[r] * (cb[k] - ref[k]);
+        }
     }
+    restore_zero(d, c, L, nderiv, z0, z1, z2);
 }

@@ -49,12 +49,14 @@ void osdm_dms_cells_scratch_destroy(osdm_dms_cells_scratch *s);
 
 /* Compiles the basis functions of faces[0 .. nfaces-1] of d (nfaces <= 1024, the
  * degree's ncoef <= 64) over the triangle q (6 doubles). core_uv: a point (u, v)
- * of the patch's core, or NULL when there is none. *out is NULL (and OSDM_OK
+ * of the patch's core, or NULL when there is none. basis_cp: the control point
+ * of each basis function (i, beta) at [i * ncoef + beta] (for
+ * osdm_dms_cells_eval_data), or NULL. *out is NULL (and OSDM_OK
  * returned) when the domain is too large for the encoding; then callers fall
  * back to the graph walk. */
 osdm_status osdm_dms_cells_create(const osdm_dms_domain *d, int nfaces, const int *faces, const double q[6],
-                                  const double *core_uv, osdm_dms_cells_scratch *s, osdm_dms_cells **out,
-                                  osdm_error *err);
+                                  const double *core_uv, const int *basis_cp, osdm_dms_cells_scratch *s,
+                                  osdm_dms_cells **out, osdm_error *err);
 void osdm_dms_cells_destroy(osdm_dms_cells *c);
 size_t osdm_dms_cells_bytes(const osdm_dms_cells *c);
 int osdm_dms_cells_num_leaves(const osdm_dms_cells *c);
@@ -84,10 +86,17 @@ int osdm_dms_cells_locate(const osdm_dms_cells *c, double u, double v, int *kind
  * creation, beta the basis index), in increasing order, with values
  * vals[6 * k + c] (the layout of osdm_dms_eval_faces: N, Nx, Ny, Nxx, Nxy,
  * Nyy; derivatives beyond nderiv are 0). Every other basis function of the
- * faces is 0 at x. faces: the list given at creation. */
-void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int leaf, const int *faces,
-                         const double x[2], int nderiv, double *vals, const uint16_t **top, int *ntop,
-                         osdm_dms_workspace *ws);
+ * faces is 0 at x. */
+void osdm_dms_cells_eval(const osdm_dms_domain *d, const osdm_dms_cells *c, int leaf, const double x[2], int nderiv,
+                         double *vals, const uint16_t **top, int *ntop, osdm_dms_workspace *ws);
+
+/* The same summed on control data (created with basis_cp): out[r * ncomp + k] =
+ * sum over the listed basis functions, in their order, of value_r * (control[cp *
+ * ncomp + k] - ref[k]), skipping those whose rows 0 .. 5 are all 0 (the sums of
+ * osdm_patch_eval), rows r < 1, 3 or 6 for nderiv 0, 1, 2. */
+void osdm_dms_cells_eval_data(const osdm_dms_domain *d, const osdm_dms_cells *c, int leaf, const double x[2],
+                              int nderiv, const double *control, int ncomp, const double *ref, double *out,
+                              osdm_dms_workspace *ws);
 
 /* Statistics of the last build with this scratch (for tuning): leaves and entries. */
 

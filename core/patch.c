@@ -1398,8 +1398,7 @@ static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, int
     const double l0 = 1.0 - u - v;
     const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
     if (leaf >= 0 && kind == OSDM_DMS_CELL_PROGRAM) {
-        osdm_dms_cells_eval(ch->dom, t->cells[p], leaf, t->ring + P->ring_off, x, nderiv, ws->vals, live, n,
-                            ws->dws[P->chart]);
+        osdm_dms_cells_eval(ch->dom, t->cells[p], leaf, x, nderiv, ws->vals, live, n, ws->dws[P->chart]);
         return OSDM_OK;
     }
     *live = ws->all;
@@ -1563,6 +1562,20 @@ static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, doubl
         }
         for (int c = 0; c < ncomp; ++c) out[c] += ref[c];
         if (fast) *fast = 1;
+        return OSDM_OK;
+    }
+    if (leaf >= 0 && kind == OSDM_DMS_CELL_PROGRAM) { /* compiled, summed on the data directly */
+        const osdm_chart *ch = &t->chart[P->chart];
+        if (!ws->dws[P->chart]) {
+            osdm_status s = osdm_dms_workspace_create(ch->dom, &ws->dws[P->chart], err);
+            if (s) return s;
+        }
+        const double l0 = 1.0 - u - v;
+        const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+        osdm_dms_cells_eval_data(ch->dom, t->cells[p], leaf, x, nderiv, control, ncomp, ref, out, ws->dws[P->chart]);
+        for (int c = 0; c < ncomp; ++c) out[c] += ref[c];
+        chart_to_uv(P->e, nderiv, out, (size_t)ncomp, ncomp);
+        if (fast) *fast = 0;
         return OSDM_OK;
     }
     const uint16_t *live;

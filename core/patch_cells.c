@@ -60,6 +60,8 @@ osdm_status osdm_patch_cells_build(osdm_patch_table *t, int threads, osdm_error 
         osdm_error e = {OSDM_OK, ""};
         osdm_dms_cells_scratch *s = NULL;
         osdm_status my = osdm_dms_cells_scratch_create(t->max_chart_nodes, &s, &e);
+        int *bcp = malloc(sizeof(int) * (size_t)(t->max_ring > 0 ? t->max_ring : 1) * t->ncoef);
+        if (!bcp && !my) my = osdm_fail(&e, OSDM_ERR_OUT_OF_MEMORY, "patch cells: out of memory");
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 16)
 #endif
@@ -68,9 +70,13 @@ osdm_status osdm_patch_cells_build(osdm_patch_table *t, int threads, osdm_error 
             const osdm_patch *P = &t->patch[p];
             double uv[2];
             const int has_core = core_point(t, p, uv);
-            my = osdm_dms_cells_create(t->chart[P->chart].dom, P->nring, t->ring + P->ring_off, P->q,
-                                       has_core ? uv : NULL, s, &cells[p], &e);
+            const osdm_chart *ch = &t->chart[P->chart];
+            const int *rl = t->ring + P->ring_off;
+            for (int j = 0; j < P->nring; ++j)
+                for (int b = 0; b < t->ncoef; ++b) bcp[j * t->ncoef + b] = ch->cp[(size_t)rl[j] * t->ncoef + b];
+            my = osdm_dms_cells_create(ch->dom, P->nring, rl, P->q, has_core ? uv : NULL, bcp, s, &cells[p], &e);
         }
+        free(bcp);
         osdm_dms_cells_scratch_destroy(s);
 #ifdef _OPENMP
 #pragma omp critical(osdm_patch_cells)
