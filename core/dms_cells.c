@@ -12,6 +12,10 @@
 #include "error.h"
 #include "simplex.h"
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #define CELLS_MAX_DEPTH 7
 #define CELLS_ID_BITS 28
 #define CELLS_ID_MASK ((1u << CELLS_ID_BITS) - 1u)
@@ -550,26 +554,30 @@ static inline int side_pos_filtered(const double *a, const double *b, const doub
     return det > bound;
 }
 
-/* The values of one degree-0 node with the edges of mask m to test. */
+/* The value of one degree-0 node with the edges of mask m to test, where the
+ * filter cannot decide: the exact half-open rule (osdm_simplex_side). */
+static double __attribute__((noinline)) k0_value_exact(const dms_node *nd, const double *kn, uint32_t m,
+                                                        const double x[2])
+{
+    const double *a = kn + 2 * (size_t)nd->w[0], *b = kn + 2 * (size_t)nd->w[1], *c = kn + 2 * (size_t)nd->w[2];
+    int in = 1;
+    if ((m & 1u) && osdm_simplex_side(a, b, x) <= 0) in = 0;
+    if (in && (m & 2u) && osdm_simplex_side(b, c, x) <= 0) in = 0;
+    if (in && (m & 4u) && osdm_simplex_side(c, a, x) <= 0) in = 0;
+    return nd->inv * (double)in;
+}
+
+/* The value of one degree-0 node with the edges of mask m to test. */
 static inline double k0_value(const dms_node *nd, const double *kn, uint32_t m, const double x[2])
 {
     const double *a = kn + 2 * (size_t)nd->w[0], *b = kn + 2 * (size_t)nd->w[1], *c = kn + 2 * (size_t)nd->w[2];
-    const double p[6] = {a[0], a[1], b[0], b[1], c[0], c[1]};
     int s0, s1, s2;
-    int i0 = side_pos_filtered(p, p + 2, x, &s0);
-    int i1 = side_pos_filtered(p + 2, p + 4, x, &s1);
-    int i2 = side_pos_filtered(p + 4, p, x, &s2);
-    const int sure = (s0 | !(m & 1u)) & (s1 | !((m >> 1) & 1u)) & (s2 | !((m >> 2) & 1u));
-    int in;
-    if (sure) {
-        in = (i0 | !(m & 1u)) & (i1 | !((m >> 1) & 1u)) & (i2 | !((m >> 2) & 1u));
-    } else {
-        in = 1;
-        if ((m & 1u) && osdm_simplex_side(p, p + 2, x) <= 0) in = 0;
-        if (in && (m & 2u) && osdm_simplex_side(p + 2, p + 4, x) <= 0) in = 0;
-        if (in && (m & 4u) && osdm_simplex_side(p + 4, p, x) <= 0) in = 0;
-    }
-    return nd->inv * (double)in;
+    const int i0 = side_pos_filtered(a, b, x, &s0);
+    const int i1 = side_pos_filtered(b, c, x, &s1);
+    const int i2 = side_pos_filtered(c, a, x, &s2);
+    const int n0 = !(m & 1u), n1 = !((m >> 1) & 1u), n2 = !((m >> 2) & 1u);
+    if (!((s0 | n0) & (s1 | n1) & (s2 | n2))) return k0_value_exact(nd, kn, m, x);
+    return nd->inv * (double)((i0 | n0) & (i1 | n1) & (i2 | n2));
 }
 
 /* The zero invariant: ws->zval holds 0 wherever no evaluation is running, so
@@ -601,7 +609,32 @@ static inline void run_program(const osdm_dms_domain *d, const osdm_dms_cells *c
         const int cnt = L->cnt[1 + k];
         const int r = nderiv - (n - k);
         const double kd = (double)k;
-        for (int i = 0; i < cnt; ++i) {
+        int i = 0;
+#ifdef __SSE2__
+        if (r <= 0) { /* values only: two nodes at a time, the same arithmetic lane by lane */
+            const __m128d X0 = _mm_set1_pd(x0), X1 = _mm_set1_pd(x1);
+            for (; i + 1 < cnt; i += 2) {
+                const dms_node *na = nodes + e[i], *nb = nodes + e[i + 1];
+                const __m128d a0 = _mm_loadu_pd(kn + 2 * (size_t)na->w[0]), b0 = _mm_loadu_pd(kn + 2 * (size_t)nb->w[0]);
+                const __m128d a1 = _mm_loadu_pd(kn + 2 * (size_t)na->w[1]), b1 = _mm_loadu_pd(kn + 2 * (size_t)nb->w[1]);
+                const __m128d a2 = _mm_loadu_pd(kn + 2 * (size_t)na->w[2]), b2 = _mm_loadu_pd(kn + 2 * (size_t)nb->w[2]);
+                const __m128d ax = _mm_sub_pd(_mm_unpacklo_pd(a0, b0), X0), ay = _mm_sub_pd(_mm_unpackhi_pd(a0, b0), X1);
+                const __m128d bx = _mm_sub_pd(_mm_unpacklo_pd(a1, b1), X0), by = _mm_sub_pd(_mm_unpackhi_pd(a1, b1), X1);
+                const __m128d cx = _mm_sub_pd(_mm_unpacklo_pd(a2, b2), X0), cy = _mm_sub_pd(_mm_unpackhi_pd(a2, b2), X1);
+                const __m128d inv = _mm_set_pd(nb->inv, na->inv);
+                const __m128d l0 = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(bx, cy), _mm_mul_pd(by, cx)), inv);
+                const __m128d l1 = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(cx, ay), _mm_mul_pd(cy, ax)), inv);
+                const __m128d l2 = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(ax, by), _mm_mul_pd(ay, bx)), inv);
+                const __m128d v0 = _mm_set_pd(z0[nb->child[0]], z0[na->child[0]]);
+                const __m128d v1 = _mm_set_pd(z0[nb->child[1]], z0[na->child[1]]);
+                const __m128d v2 = _mm_set_pd(z0[nb->child[2]], z0[na->child[2]]);
+                const __m128d o = _mm_add_pd(_mm_add_pd(_mm_mul_pd(l0, v0), _mm_mul_pd(l1, v1)), _mm_mul_pd(l2, v2));
+                _mm_storel_pd(z0 + e[i], o);
+                _mm_storeh_pd(z0 + e[i + 1], o);
+            }
+        }
+#endif
+        for (; i < cnt; ++i) {
             const uint32_t id = e[i];
             const dms_node *nd = nodes + id;
             const int *ch = nd->child;
