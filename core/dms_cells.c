@@ -611,7 +611,7 @@ static inline void run_program(const osdm_dms_domain *d, const osdm_dms_cells *c
         const double kd = (double)k;
         int i = 0;
 #ifdef __SSE2__
-        if (r <= 0) { /* values only: two nodes at a time, the same arithmetic lane by lane */
+        if (r <= 1) { /* two nodes at a time, the same arithmetic lane by lane */
             const __m128d X0 = _mm_set1_pd(x0), X1 = _mm_set1_pd(x1);
             for (; i + 1 < cnt; i += 2) {
                 const dms_node *na = nodes + e[i], *nb = nodes + e[i + 1];
@@ -631,6 +631,21 @@ static inline void run_program(const osdm_dms_domain *d, const osdm_dms_cells *c
                 const __m128d o = _mm_add_pd(_mm_add_pd(_mm_mul_pd(l0, v0), _mm_mul_pd(l1, v1)), _mm_mul_pd(l2, v2));
                 _mm_storel_pd(z0 + e[i], o);
                 _mm_storeh_pd(z0 + e[i + 1], o);
+                if (r == 1) {
+                    const __m128d kk = _mm_mul_pd(_mm_set1_pd(kd), inv);
+                    const __m128d pax = _mm_unpacklo_pd(a0, b0), pay = _mm_unpackhi_pd(a0, b0);
+                    const __m128d pbx = _mm_unpacklo_pd(a1, b1), pby = _mm_unpackhi_pd(a1, b1);
+                    const __m128d pcx = _mm_unpacklo_pd(a2, b2), pcy = _mm_unpackhi_pd(a2, b2);
+                    const __m128d g0x = _mm_sub_pd(pby, pcy), g0y = _mm_sub_pd(pcx, pbx);
+                    const __m128d g1x = _mm_sub_pd(pcy, pay), g1y = _mm_sub_pd(pax, pcx);
+                    const __m128d g2x = _mm_sub_pd(pay, pby), g2y = _mm_sub_pd(pbx, pax);
+                    const __m128d dx = _mm_mul_pd(
+                        kk, _mm_add_pd(_mm_add_pd(_mm_mul_pd(g0x, v0), _mm_mul_pd(g1x, v1)), _mm_mul_pd(g2x, v2)));
+                    const __m128d dy = _mm_mul_pd(
+                        kk, _mm_add_pd(_mm_add_pd(_mm_mul_pd(g0y, v0), _mm_mul_pd(g1y, v1)), _mm_mul_pd(g2y, v2)));
+                    _mm_storeu_pd(z1 + 2 * (size_t)e[i], _mm_unpacklo_pd(dx, dy));
+                    _mm_storeu_pd(z1 + 2 * (size_t)e[i + 1], _mm_unpackhi_pd(dx, dy));
+                }
             }
         }
 #endif
