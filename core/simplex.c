@@ -58,6 +58,20 @@ int osdm_orient2d_sign_exact(const double a[2], const double b[2], const double 
     t[3] = -fma(a[1], b[0], p[3]);
     t[4] = fma(a[1], c[0], -p[4]);
     t[5] = fma(c[1], b[0], -p[5]);
+    /* Fast stage, still exact: det = sum + sum(small) exactly, where sum and 5 of the
+     * small terms come from error-free TwoSums of the p's and the other 6 are the
+     * product errors. Summing the small terms naively errs by at most ~10 u sum|small|
+     * (u = 2^-53), so a result beyond 44 u sum|small| has det's sign; otherwise the
+     * full expansion below decides. */
+    double sum = p[0], small[11], asum = 0.0, e = 0.0;
+    for (int i = 1; i < 6; ++i) two_sum(sum, p[i], &sum, &small[i - 1]);
+    for (int i = 0; i < 6; ++i) small[5 + i] = t[i];
+    for (int i = 0; i < 11; ++i) {
+        e += small[i];
+        asum += fabs(small[i]);
+    }
+    const double r = sum + e;
+    if (fabs(r) > 44.0 * 1.1102230246251565e-16 * asum) return r > 0 ? 1 : -1;
     for (int i = 0; i < 6; ++i) t[6 + i] = p[i];
     return exact_sign_of_sum(t, 12);
 }
