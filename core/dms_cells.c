@@ -226,9 +226,23 @@ static void classify(osdm_dms_cells_scratch *s, const cell_list *P, const double
     const osdm_dms_domain *d = s->d;
     const uint32_t cur = next_stamp(s);
     C->n0 = C->nk = C->ntop = C->ntest = C->nedges = 0;
+    double pb[4] = {INFINITY, -INFINITY, INFINITY, -INFINITY}; /* the polygon's box, with the margin */
+    for (int k = 0; k < nX; ++k) {
+        pb[0] = fmin(pb[0], X[2 * k]);
+        pb[1] = fmax(pb[1], X[2 * k]);
+        pb[2] = fmin(pb[2], X[2 * k + 1]);
+        pb[3] = fmax(pb[3], X[2 * k + 1]);
+    }
+    pb[0] -= s->margin;
+    pb[1] += s->margin;
+    pb[2] -= s->margin;
+    pb[3] += s->margin;
     for (int i = 0; i < P->n0; ++i) {
         uint32_t id = P->k0[i] & CELLS_ID_MASK;
         unsigned mask = P->k0[i] >> CELLS_ID_BITS, nm;
+        const float *bb = d->nodes[id].bb; /* rounded outwards */
+        if (mask && ((double)bb[0] > pb[1] || (double)bb[1] < pb[0] || (double)bb[2] > pb[3] || (double)bb[3] < pb[2]))
+            continue;
         double p[7];
         dms_node_coefs(d->knots, d->nodes + id, p);
         if (!k0_classify(p, mask, X, nX, s->margin, &nm)) continue;
