@@ -27,13 +27,14 @@
  * Implementation: at creation every simplex spline the recurrence can reach is
  * compiled into one node graph for the whole domain, deduplicated by knot set
  * (a knot set spanning two clouds is shared by the two faces on that edge, one
- * spanning one cloud by the whole star). Each node stores its W (DESIGN's
- * rule, simplex.h), its children, the bounding box and the convex hull of its
- * knots (about 6.3 KB + 4 KB of hulls per face for n = 3). An evaluation walks
+ * spanning one cloud by the whole star). Each node (one 64-byte line) stores
+ * its W (DESIGN's rule, simplex.h) as knot ids, its children, the bounding box
+ * and the convex hull of its knots (about 4.2 KB + 4 KB of hulls per face for
+ * n = 3). An evaluation walks
  * the graph top-down with a per-evaluation memo in the workspace and cuts
  * every node whose box or hull misses u (its support is that hull), so a
  * point costs about 90 node visits for n = 3 (a face whose box misses u costs
- * one test).
+ * one test). dms_cells.h compiles this walk per cell of a patch.
  *
  * Thread safety: a domain is immutable after creation; concurrent evaluations
  * are safe with one workspace per thread. No allocation while evaluating.
@@ -99,7 +100,8 @@ void osdm_dms_face_bbox(const osdm_dms_domain *d, int face, double bb[4]);
 /* 1 if a basis function of `face` can be nonzero at u (u in the closed box), else 0. */
 int osdm_dms_face_may_touch(const osdm_dms_domain *d, int face, const double u[2]);
 
-/* Workspace of one thread for one domain: sized by the graph (about 56 bytes a node). */
+/* Workspace of one thread for one domain: sized by the graph (about 100 bytes a node: the
+ * walk's memo and the zeroed values of the compiled cells, dms_cells.h). */
 osdm_status osdm_dms_workspace_create(const osdm_dms_domain *d, osdm_dms_workspace **out,
                                       osdm_error *err);
 void osdm_dms_workspace_destroy(osdm_dms_workspace *ws);

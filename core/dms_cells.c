@@ -4,7 +4,6 @@
 #include "dms_cells.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -79,14 +78,11 @@ struct osdm_dms_cells_scratch {
     uint16_t *top;
     int ntopout, top_cap;
     int oom;
-    double *lw; int lw_cap; /* area weight of each emitted leaf (statistics) */
-    double st[8];           /* statistics accumulated over builds */
     /* current build */
     const osdm_dms_domain *d;
     const int *faces;
     const double *q;
     double margin;
-    double curw;
 };
 
 /* ------------------------------------------------------------------ scratch */
@@ -123,10 +119,6 @@ void osdm_dms_cells_scratch_destroy(osdm_dms_cells_scratch *s)
     free(s->leaf);
     free(s->ent);
     free(s->top);
-    if (getenv("OSDM_CELLS_STATS"))
-        fprintf(stderr, "cells: patches %.0f leaves %.1f/patch, per point: nk %.1f const %.1f tested %.1f classified %.1f tops %.1f core %.3f bytes/patch %.0f\n",
-                s->st[0], s->st[1] / s->st[0], s->st[2] / s->st[0], s->st[3] / s->st[0], s->st[4] / s->st[0], s->st[5] / s->st[0], s->st[6] / s->st[0], s->st[7] / s->st[0], (double)0);
-    free(s->lw);
     free(s);
 }
 
@@ -315,13 +307,6 @@ static double leaf_bytes(const cell_list *C, int core)
 static int32_t emit_leaf(osdm_dms_cells_scratch *s, const cell_list *C, int core)
 {
     GROW(s->leaf, s->nleaves, s->leaf_cap, 1);
-    if (s->nleaves >= s->lw_cap) {
-        int nc_ = s->lw_cap ? 2 * s->lw_cap : 256;
-        double *np_ = realloc(s->lw, sizeof(double) * (size_t)nc_);
-        if (!np_) { s->oom = 1; return INT32_MIN; }
-        s->lw = np_; s->lw_cap = nc_;
-    }
-    s->lw[s->nleaves] = s->curw;
     cells_leaf *L = &s->leaf[s->nleaves];
     memset(L, 0, sizeof *L);
     L->kind = (uint16_t)(core ? OSDM_DMS_CELL_CORE : OSDM_DMS_CELL_PROGRAM);
@@ -391,7 +376,6 @@ static int32_t build_cell(osdm_dms_cells_scratch *s, double u0, double v0, doubl
     if (np < 3) return INT32_MIN;
     cell_list *C = &s->lv[1 + depth];
     classify(s, P, X, np, C);
-    s->st[5] += 1;
     const int core = is_core(s, C);
     const double jleaf = w * leaf_time(C, core) + COST_PER_BYTE * leaf_bytes(C, core);
     /* split when the children could plausibly pay: at most half the time saved, children
@@ -423,7 +407,6 @@ static int32_t build_cell(osdm_dms_cells_scratch *s, double u0, double v0, doubl
         /* the children overwrote the deeper lists only: C is intact */
     }
     *J = jleaf;
-    s->curw = w;
     return emit_leaf(s, C, core);
 }
 
@@ -512,15 +495,6 @@ osdm_status osdm_dms_cells_create(const osdm_dms_domain *d, int nfaces, const in
             c->bcp[i * nc + b] = basis_cp ? basis_cp[i * nc + b] : -1;
         }
     *out = c;
-    s->st[0] += 1; s->st[1] += c->nleaves;
-    for (int l = 0; l < c->nleaves; ++l) {
-        const cells_leaf *L = &c->leaf[l];
-        double w = s->lw[l];
-        if (L->kind == OSDM_DMS_CELL_CORE) { s->st[7] += w; continue; }
-        int nk = 0;
-        for (int k = 1; k <= d->n; ++k) nk += L->cnt[1 + k];
-        s->st[2] += w * nk; s->st[3] += w * L->cnt[0]; s->st[4] += w * L->cnt[1]; s->st[6] += w * L->ntop;
-    }
     return OSDM_OK;
 }
 

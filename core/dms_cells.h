@@ -98,6 +98,4 @@ void osdm_dms_cells_eval_data(const osdm_dms_domain *d, const osdm_dms_cells *c,
                               int nderiv, const double *control, int ncomp, const double *ref, double *out,
                               osdm_dms_workspace *ws);
 
-/* Statistics of the last build with this scratch (for tuning): leaves and entries. */
-
 #endif

@@ -45,7 +45,7 @@ osdm_status osdm_patch_cells_build(osdm_patch_table *t, int threads, osdm_error 
 {
     t->cells = NULL;
     t->cells_bytes = 0;
-    if (t->npatches == 0 || getenv("OSDM_NO_CELLS")) return OSDM_OK; /* TEMP: A/B timing */
+    if (t->npatches == 0) return OSDM_OK;
     osdm_dms_cells **cells = calloc((size_t)t->npatches, sizeof *cells);
     if (!cells) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "patch cells: out of memory");
     osdm_status st = OSDM_OK;
