@@ -1,5 +1,5 @@
 /* eval.c: batched evaluation of the spline on control-point data
- * (osdm_spline_evaluate): local Bezier points of the faces used, then points
+ * (osdm_spline_evaluate): local Bezier points and fill polynomials of the faces used, then points
  * split over threads (OpenMP when available), one workspace per thread. Every
  * point is computed by the same code whatever the thread count, so results are
  * bit-identical for any number of threads. Workspaces come from the spline's pool, so that
@@ -42,16 +42,33 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
         int p = t->patch_of_face[faces[i]];
         if (p >= 0 && bezoff[p] < 0 && t->patch[p].bez_off >= 0) bezoff[p] = nb++;
     }
+    /* and the fill polynomials of the fill patches used */
+    int *fcoff = malloc(sizeof(int) * (size_t)(t->npatches > 0 ? t->npatches : 1));
+    int nfc = 0;
+    if (fcoff) {
+        for (int p = 0; p < t->npatches; ++p) fcoff[p] = -1;
+        for (int i = 0; i < npoints; ++i) {
+            int p = t->patch_of_face[faces[i]];
+            if (p >= 0 && fcoff[p] < 0 && t->patch[p].fillp >= 0) fcoff[p] = nfc++;
+        }
+    }
     double *bez = malloc(sizeof(double) * ((size_t)nb * nc * ncomp + 1));
     int *used = malloc(sizeof(int) * (size_t)(nb + 1));
-    if (!bez || !used) {
+    double *fcs = malloc(sizeof(double) * ((size_t)nfc * OSDM_FILL_NMONO * ncomp + 1));
+    int *fused = malloc(sizeof(int) * (size_t)(nfc + 1));
+    if (!bez || !used || !fcoff || !fcs || !fused) {
         free(bezoff);
         free(bez);
         free(used);
+        free(fcoff);
+        free(fcs);
+        free(fused);
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     }
-    for (int p = 0; p < t->npatches; ++p)
+    for (int p = 0; p < t->npatches; ++p) {
         if (bezoff[p] >= 0) used[bezoff[p]] = p;
+        if (fcoff[p] >= 0) fused[fcoff[p]] = p;
+    }
 
 #ifdef _OPENMP
     int nt = threads > 0 ? threads : omp_get_max_threads();
@@ -64,6 +81,11 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
 #endif
     for (int b = 0; b < nb; ++b)
         osdm_patch_bezier_points(t, used[b], control, ncomp, bez + (size_t)b * nc * ncomp);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(nt)
+#endif
+    for (int b = 0; b < nfc; ++b)
+        osdm_patch_fill_points(t, fused[b], control, ncomp, fcs + (size_t)b * OSDM_FILL_NMONO * ncomp);
 
     int first_bad = npoints;        /* smallest point index on a non-evaluable face */
     osdm_status fail_st = OSDM_OK;  /* another failure (out of memory) */
@@ -92,7 +114,9 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
                 continue;
             }
             const double *bz = bezoff[p] >= 0 ? bez + (size_t)bezoff[p] * nc * ncomp : NULL;
-            st = osdm_patch_eval(t, p, uv[2 * i], uv[2 * i + 1], nderiv, 0, control, ncomp, bz, tmp, NULL, ws, &e);
+            const double *fc = fcoff[p] >= 0 ? fcs + (size_t)fcoff[p] * OSDM_FILL_NMONO * ncomp : NULL;
+            st = osdm_patch_eval_pre(t, p, uv[2 * i], uv[2 * i + 1], nderiv, 0, control, ncomp, bz, fc, tmp, NULL, ws,
+                                     &e);
             if (st) continue;
             for (int d = 0; d < 6; ++d)
                 if (dst[d])
@@ -114,6 +138,9 @@ osdm_status osdm_spline_evaluate(const osdm_spline *s, int npoints, const int *f
     free(bezoff);
     free(bez);
     free(used);
+    free(fcoff);
+    free(fcs);
+    free(fused);
     if (fail_st) {
         if (err) *err = fail_err;
         return fail_st;

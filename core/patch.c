@@ -1618,9 +1618,32 @@ static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, doubl
     return OSDM_OK;
 }
 
+void osdm_patch_fill_points(const osdm_patch_table *t, int p, const double *control, int ncomp, double *fc)
+{
+    const osdm_patch *P = &t->patch[p];
+    if (P->fillp < 0) return;
+    const osdm_fill *F = &t->fill[t->fillpatch[P->fillp].fill];
+    const double *C = t->fill_coef + F->coef_off;
+    const int *cl = t->fill_cp + F->cp_off;
+    const double *ref = control + (size_t)t->cv[P->cv_off] * ncomp;
+    for (int c = 0; c < ncomp; ++c)
+        for (int q = 0; q < OSDM_FILL_NMONO; ++q) {
+            double a = 0;
+            for (int l = 0; l < F->ncp; ++l) a += C[q * F->ncp + l] * (control[(size_t)cl[l] * ncomp + c] - ref[c]);
+            fc[q * ncomp + c] = a;
+        }
+}
+
 osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
                             const double *control, int ncomp, const double *bez, double *out, int *fast,
                             osdm_patch_ws *ws, osdm_error *err)
+{
+    return osdm_patch_eval_pre(t, p, u, v, nderiv, force_full, control, ncomp, bez, NULL, out, fast, ws, err);
+}
+
+osdm_status osdm_patch_eval_pre(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
+                                const double *control, int ncomp, const double *bez, const double *fc, double *out,
+                                int *fast, osdm_patch_ws *ws, osdm_error *err)
 {
     const osdm_patch *P = &t->patch[p];
     double x[2];
@@ -1643,8 +1666,13 @@ osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v
     for (int c = 0; c < ncomp; ++c) {
         double J[6] = {ref[c], 0, 0, 0, 0, 0}, f[6] = {0, 0, 0, 0, 0, 0}, o[6];
         for (int q = 0; q < OSDM_FILL_NMONO; ++q) {
-            double a = 0;
-            for (int l = 0; l < F->ncp; ++l) a += C[q * F->ncp + l] * (control[(size_t)cl[l] * ncomp + c] - ref[c]);
+            double a;
+            if (fc) {
+                a = fc[q * ncomp + c];
+            } else {
+                a = 0;
+                for (int l = 0; l < F->ncp; ++l) a += C[q * F->ncp + l] * (control[(size_t)cl[l] * ncomp + c] - ref[c]);
+            }
             for (int d = 0; d < rows; ++d) J[d] += a * mono[6 * q + d];
         }
         for (int d = 0; d < rows; ++d) {

@@ -186,6 +186,14 @@ osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v
                             const double *control, int ncomp, const double *bez, double *out, int *fast,
                             osdm_patch_ws *ws, osdm_error *err);
 
+/* The fill polynomial's monomial coefficients of fill patch p on control data, relative to the
+ * patch's first control point: fc[m * ncomp + c], m < OSDM_FILL_NMONO (nothing for other patches). */
+void osdm_patch_fill_points(const osdm_patch_table *t, int p, const double *control, int ncomp, double *fc);
+/* osdm_patch_eval with those coefficients given (fc, or NULL: computed here); the same results. */
+osdm_status osdm_patch_eval_pre(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
+                                const double *control, int ncomp, const double *bez, const double *fc, double *out,
+                                int *fast, osdm_patch_ws *ws, osdm_error *err);
+
 /* Internal view of a spline (spline.c). */
 const osdm_mesh *osdm_spline_mesh(const osdm_spline *s);
 const osdm_atlas *osdm_spline_atlas(const osdm_spline *s);
