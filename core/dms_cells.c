@@ -15,7 +15,9 @@
 #include <emmintrin.h>
 #endif
 
+#ifndef CELLS_MAX_DEPTH
 #define CELLS_MAX_DEPTH 7
+#endif
 #define CELLS_ID_BITS 28
 #define CELLS_ID_MASK ((1u << CELLS_ID_BITS) - 1u)
 #define CELLS_UV_TOL 1e-12
@@ -28,7 +30,9 @@
 #define COST_TOP 0.6       /* one basis function handed to the gather */
 #define COST_LEAF 6.0      /* locating the leaf, setting up */
 #define COST_CORE 8.0      /* a core leaf: the Bezier form */
+#ifndef COST_PER_BYTE
 #define COST_PER_BYTE 0.004
+#endif
 
 typedef struct cells_leaf {
     uint32_t off;     /* ent[off ..]: k0 constant, k0 tested, then degree 1 .. n */
