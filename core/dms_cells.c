@@ -30,6 +30,12 @@
 #define COST_TOP 0.6       /* one basis function handed to the gather */
 #define COST_LEAF 6.0      /* locating the leaf, setting up */
 #define COST_CORE 8.0      /* a core leaf: the Bezier form */
+#ifndef SPLIT_GAIN
+#define SPLIT_GAIN 0.5
+#endif
+#ifndef SPLIT_BYTES
+#define SPLIT_BYTES 1.8
+#endif
 #ifndef COST_PER_BYTE
 #define COST_PER_BYTE 0.004
 #endif
@@ -385,7 +391,7 @@ static int32_t build_cell(osdm_dms_cells_scratch *s, double u0, double v0, doubl
     /* split when the children could plausibly pay: at most half the time saved, children
      * each about 0.6 of this leaf's size (an estimate that bounds the search) */
     if (depth < CELLS_MAX_DEPTH && C->ntest > 0 &&
-        0.5 * w * (leaf_time(C, core) - COST_CORE) > COST_PER_BYTE * (1.8 * leaf_bytes(C, core) + 16.0)) {
+        SPLIT_GAIN * w * (leaf_time(C, core) - COST_CORE) > COST_PER_BYTE * (SPLIT_BYTES * leaf_bytes(C, core) + 16.0)) {
         const int sv_tree = s->ntree, sv_leaf = s->nleaves, sv_ent = s->nent, sv_top = s->ntopout;
         GROW(s->tree, s->ntree, s->tree_cap, 4);
         const int r = s->ntree / 4;
