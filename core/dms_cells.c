@@ -553,16 +553,19 @@ static inline int side_pos_filtered(const double *a, const double *b, const doub
 }
 
 /* The value of one degree-0 node with the edges of mask m to test, where the
- * filter cannot decide: the exact half-open rule (osdm_simplex_side). */
-static double __attribute__((noinline)) k0_value_exact(const dms_node *nd, const double *kn, uint32_t m,
-                                                        const double x[2])
+ * filter could not decide edge e (bit e of `unsure`): that edge by the exact
+ * half-open rule (osdm_simplex_side), the others by the filter's answer
+ * (bit e of `pos`), which is the rule's answer where the filter decides. */
+static double __attribute__((noinline)) k0_value_exact(const dms_node *nd, const double *kn, unsigned m,
+                                                        unsigned unsure, unsigned pos, const double x[2])
 {
-    const double *a = kn + 2 * (size_t)nd->w[0], *b = kn + 2 * (size_t)nd->w[1], *c = kn + 2 * (size_t)nd->w[2];
-    int in = 1;
-    if ((m & 1u) && osdm_simplex_side(a, b, x) <= 0) in = 0;
-    if (in && (m & 2u) && osdm_simplex_side(b, c, x) <= 0) in = 0;
-    if (in && (m & 4u) && osdm_simplex_side(c, a, x) <= 0) in = 0;
-    return nd->inv * (double)in;
+    const double *p[3] = {kn + 2 * (size_t)nd->w[0], kn + 2 * (size_t)nd->w[1], kn + 2 * (size_t)nd->w[2]};
+    for (int e = 0; e < 3; ++e) {
+        if (!((m >> e) & 1u)) continue;
+        const int in = ((unsure >> e) & 1u) ? osdm_simplex_side(p[e], p[(e + 1) % 3], x) > 0 : (int)((pos >> e) & 1u);
+        if (!in) return 0.0;
+    }
+    return nd->inv;
 }
 
 /* The value of one degree-0 node with the edges of mask m to test. */
@@ -574,7 +577,9 @@ static inline double k0_value(const dms_node *nd, const double *kn, uint32_t m, 
     const int i1 = side_pos_filtered(b, c, x, &s1);
     const int i2 = side_pos_filtered(c, a, x, &s2);
     const int n0 = !(m & 1u), n1 = !((m >> 1) & 1u), n2 = !((m >> 2) & 1u);
-    if (!((s0 | n0) & (s1 | n1) & (s2 | n2))) return k0_value_exact(nd, kn, m, x);
+    if (!((s0 | n0) & (s1 | n1) & (s2 | n2)))
+        return k0_value_exact(nd, kn, m, (unsigned)(!s0) | (unsigned)(!s1) << 1 | (unsigned)(!s2) << 2,
+                              (unsigned)i0 | (unsigned)i1 << 1 | (unsigned)i2 << 2, x);
     return nd->inv * (double)((i0 | n0) & (i1 | n1) & (i2 | n2));
 }
 
