@@ -17,6 +17,7 @@
 #include <omp.h>
 #endif
 
+#include "dms_cells.h"
 #include "error.h"
 #include "simplex.h"
 
@@ -27,6 +28,7 @@ struct osdm_patch_ws {
     const osdm_patch_table *t;
     osdm_dms_workspace **dws; /* ncharts, made on first use */
     double *vals;             /* max_ring * ncoef * 6 */
+    uint16_t *all;            /* max_ring * ncoef: (j << 6) | beta in order (the graph walk's list) */
 };
 
 const char *osdm_patch_reason_text(int reason)
@@ -571,6 +573,7 @@ osdm_status osdm_patch_chart_domain(const osdm_patch_table *t, int c, const osdm
                            c, osdm_dms_num_nodes(nd), osdm_dms_graph_bytes(nd), ch->nodes, ch->graph_bytes);
             osdm_dms_domain_destroy(nd);
         }
+        if (!st && (st = osdm_patch_cells_build_chart(t, c, nd, err))) osdm_dms_domain_destroy(nd);
         if (!st) {
             z->dom = nd;
             free(z->tri);
@@ -599,6 +602,7 @@ int osdm_patch_num_compiled_charts(const osdm_patch_table *t)
 void osdm_patch_table_free(osdm_patch_table *t)
 {
     if (!t) return;
+    osdm_patch_cells_free(t);
     if (t->chart)
         for (int c = 0; c < t->ncharts; ++c) {
             free(t->chart[c].faces);
@@ -1574,6 +1578,7 @@ patches_done:
             goto done;
         }
     if ((st = build_fills(out, m, a, k, saved, err))) goto done;
+    if ((st = osdm_patch_cells_build(out, nt, saved ? saved->chart_cells_bytes : NULL, err))) goto done;
 done:
     if (layouts)
         for (int c = 0; c < nlayouts; ++c) layout_free(&layouts[c]);
@@ -1613,11 +1618,15 @@ osdm_status osdm_patch_ws_create(const osdm_patch_table *t, osdm_patch_ws **out,
     if (!ws) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     ws->t = t;
     ws->dws = calloc((size_t)(t->ncharts > 0 ? t->ncharts : 1), sizeof *ws->dws);
-    ws->vals = malloc(sizeof(double) * 6 * (size_t)(t->max_ring > 0 ? t->max_ring : 1) * t->ncoef);
-    if (!ws->dws || !ws->vals) {
+    const int mr = t->max_ring > 0 ? t->max_ring : 1;
+    ws->vals = malloc(sizeof(double) * 6 * (size_t)mr * t->ncoef);
+    ws->all = malloc(sizeof(uint16_t) * (size_t)mr * t->ncoef);
+    if (!ws->dws || !ws->vals || !ws->all) {
         osdm_patch_ws_destroy(ws);
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     }
+    for (int j = 0; j < mr; ++j)
+        for (int b = 0; b < t->ncoef; ++b) ws->all[j * t->ncoef + b] = (uint16_t)(j << 6 | b);
     *out = ws;
     return OSDM_OK;
 }
@@ -1629,18 +1638,54 @@ void osdm_patch_ws_destroy(osdm_patch_ws *ws)
         for (int c = 0; c < ws->t->ncharts; ++c) osdm_dms_workspace_destroy(ws->dws[c]);
     free(ws->dws);
     free(ws->vals);
+    free(ws->all);
     free(ws);
+}
+
+/* The core test of core_lo. */
+static int in_core_lo(const osdm_patch *P, double u, double v)
+{
+    return 1.0 - u - v > P->core_lo[0] && u > P->core_lo[1] && v > P->core_lo[2];
+}
+
+/* The compiled leaf of (u, v) (-1: none; *kind its kind) and whether the fast path takes the point. */
+static int locate(const osdm_patch_table *t, int p, double u, double v, int force_full, int *leaf, int *kind)
+{
+    const osdm_patch *P = &t->patch[p];
+    const struct osdm_dms_cells *C = NULL;
+    if (t->cells && t->chart[P->chart].lazy && !(P->bez_off >= 0 && in_core_lo(P, u, v))) {
+        /* a saved spline's chart: its patches' cells come with its compilation (points of the
+         * core need neither); a failure shows again, reported, in the evaluation */
+        const osdm_dms_domain *dom;
+        osdm_error e;
+        if (osdm_patch_chart_domain(t, P->chart, &dom, &e) == OSDM_OK) C = t->cells[p];
+    } else if (t->cells && !t->chart[P->chart].lazy) {
+        C = t->cells[p];
+    }
+    *leaf = -1;
+    *kind = -1;
+    if (C && force_full != 2) *leaf = osdm_dms_cells_locate(C, u, v, kind);
+    if (P->bez_off < 0) return 0;
+    if (in_core_lo(P, u, v)) return 1;
+    if (C && force_full == 2) {
+        int k;
+        osdm_dms_cells_locate(C, u, v, &k);
+        return k == OSDM_DMS_CELL_CORE;
+    }
+    return *kind == OSDM_DMS_CELL_CORE;
 }
 
 int osdm_patch_in_core(const osdm_patch_table *t, int p, double u, double v)
 {
-    const osdm_patch *P = &t->patch[p];
-    return 1.0 - u - v > P->core_lo[0] && u > P->core_lo[1] && v > P->core_lo[2];
+    int leaf, kind;
+    return locate(t, p, u, v, 0, &leaf, &kind);
 }
 
-/* Chart-frame basis values of the ring faces at (u, v) into ws->vals. */
-static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, double u, double v, int nderiv,
-                             osdm_patch_ws *ws, osdm_error *err)
+/* Chart-frame basis values of the ring faces at (u, v) into ws->vals: the k-th of *n entries
+ * is ring face live[k] >> 6, basis live[k] & 63, values ws->vals[6 k ..]; every other one is 0.
+ * From the compiled leaf `leaf` (a program leaf) when >= 0, else from the graph walk. */
+static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, int p, int leaf, int kind, double u,
+                             double v, int nderiv, osdm_patch_ws *ws, const uint16_t **live, int *n, osdm_error *err)
 {
     const osdm_dms_domain *dom;
     osdm_status s = osdm_patch_chart_domain(t, P->chart, &dom, err);
@@ -1651,6 +1696,12 @@ static osdm_status eval_ring(const osdm_patch_table *t, const osdm_patch *P, dou
     }
     const double l0 = 1.0 - u - v;
     const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+    if (leaf >= 0 && kind == OSDM_DMS_CELL_PROGRAM) {
+        osdm_dms_cells_eval(dom, t->cells[p], leaf, x, nderiv, ws->vals, live, n, ws->dws[P->chart]);
+        return OSDM_OK;
+    }
+    *live = ws->all;
+    *n = P->nring * t->ncoef;
     return osdm_dms_eval_faces(dom, P->nring, t->ring + P->ring_off, x, nderiv, ws->vals, ws->dws[P->chart], err);
 }
 
@@ -1681,7 +1732,8 @@ static osdm_status eval_basis_spline(const osdm_patch_table *t, int p, double u,
 {
     const osdm_patch *P = &t->patch[p];
     const int nc = t->ncoef, ncv = P->ncv;
-    if (!force_full && P->bez_off >= 0 && osdm_patch_in_core(t, p, u, v)) {
+    int leaf, kind;
+    if (locate(t, p, u, v, force_full, &leaf, &kind) && !force_full) {
         double B[6 * PT_MAXC];
         bernstein_eval(t, u, v, nderiv, B);
         const double *S = t->bezier + P->bez_off;
@@ -1698,16 +1750,17 @@ static osdm_status eval_basis_spline(const osdm_patch_table *t, int p, double u,
         if (fast) *fast = 1;
         return OSDM_OK;
     }
-    osdm_status s = eval_ring(t, P, u, v, nderiv, ws, err);
+    const uint16_t *live;
+    int nlive;
+    osdm_status s = eval_ring(t, P, p, leaf, kind, u, v, nderiv, ws, &live, &nlive, err);
     if (s) return s;
     const unsigned short *map = t->cvmap + (size_t)P->ring_off * nc;
     const int rows = nderiv == 0 ? 1 : (nderiv == 1 ? 3 : 6);
-    for (int j = 0; j < P->nring; ++j)
-        for (int b = 0; b < nc; ++b) {
-            const double *val = ws->vals + ((size_t)j * nc + b) * 6;
-            int li = map[j * nc + b];
-            for (int d = 0; d < rows; ++d) w[d * ncv + li] += val[d];
-        }
+    for (int k = 0; k < nlive; ++k) {
+        const double *val = ws->vals + (size_t)k * 6;
+        int li = map[(live[k] >> 6) * nc + (live[k] & 63)];
+        for (int d = 0; d < rows; ++d) w[d * ncv + li] += val[d];
+    }
     chart_to_uv(P->e, nderiv, w, (size_t)ncv, P->ncv_spline);
     if (fast) *fast = 0;
     return OSDM_OK;
@@ -1785,7 +1838,8 @@ static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, doubl
      * size instead of the data's magnitude. */
     const double *ref = control + (size_t)t->cv[P->cv_off] * ncomp;
     memset(out, 0, sizeof(double) * 6 * (size_t)ncomp);
-    if (!force_full && P->bez_off >= 0 && osdm_patch_in_core(t, p, u, v)) {
+    int leaf, kind;
+    if (locate(t, p, u, v, force_full, &leaf, &kind) && !force_full) {
         double B[6 * PT_MAXC];
         bernstein_eval(t, u, v, nderiv, B);
         if (bez) {
@@ -1809,17 +1863,52 @@ static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, doubl
         if (fast) *fast = 1;
         return OSDM_OK;
     }
-    osdm_status s = eval_ring(t, P, u, v, nderiv, ws, err);
+    if (leaf >= 0 && kind == OSDM_DMS_CELL_PROGRAM) { /* compiled, summed on the data directly */
+        const osdm_dms_domain *dom;
+        osdm_status s0 = osdm_patch_chart_domain(t, P->chart, &dom, err); /* compiled: it has cells */
+        if (s0) return s0;
+        if (!ws->dws[P->chart]) {
+            osdm_status s = osdm_dms_workspace_create(dom, &ws->dws[P->chart], err);
+            if (s) return s;
+        }
+        const double l0 = 1.0 - u - v;
+        const double x[2] = {l0 * P->q[0] + u * P->q[2] + v * P->q[4], l0 * P->q[1] + u * P->q[3] + v * P->q[5]};
+        osdm_dms_cells_eval_data(dom, t->cells[p], leaf, x, nderiv, control, ncomp, ref, out, ws->dws[P->chart]);
+        for (int c = 0; c < ncomp; ++c) out[c] += ref[c];
+        chart_to_uv(P->e, nderiv, out, (size_t)ncomp, ncomp);
+        if (fast) *fast = 0;
+        return OSDM_OK;
+    }
+    const uint16_t *live;
+    int nlive;
+    osdm_status s = eval_ring(t, P, p, leaf, kind, u, v, nderiv, ws, &live, &nlive, err);
     if (s) return s;
     const osdm_chart *ch = &t->chart[P->chart];
     const int *rl = t->ring + P->ring_off;
-    for (int j = 0; j < P->nring; ++j) {
-        const int *cps = ch->cp + (size_t)rl[j] * nc;
-        const double *vj = ws->vals + (size_t)j * nc * 6;
-        for (int b = 0; b < nc; ++b) {
-            const double *val = vj + 6 * b;
+    if (ncomp == 3 && rows == 3) { /* the common case, unrolled (the same sums) */
+        const double r0 = ref[0], r1 = ref[1], r2 = ref[2];
+        double o[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+        for (int k = 0; k < nlive; ++k) {
+            const double *val = ws->vals + (size_t)k * 6;
+            if (val[0] == 0 && val[1] == 0 && val[2] == 0) continue;
+            const double *cb = control + (size_t)ch->cp[(size_t)rl[live[k] >> 6] * nc + (live[k] & 63)] * 3;
+            const double d0 = cb[0] - r0, d1 = cb[1] - r1, d2 = cb[2] - r2;
+            o[0] += val[0] * d0;
+            o[1] += val[0] * d1;
+            o[2] += val[0] * d2;
+            o[3] += val[1] * d0;
+            o[4] += val[1] * d1;
+            o[5] += val[1] * d2;
+            o[6] += val[2] * d0;
+            o[7] += val[2] * d1;
+            o[8] += val[2] * d2;
+        }
+        memcpy(out, o, sizeof o);
+    } else {
+        for (int k = 0; k < nlive; ++k) {
+            const double *val = ws->vals + (size_t)k * 6;
             if (val[0] == 0 && val[1] == 0 && val[2] == 0 && val[3] == 0 && val[4] == 0 && val[5] == 0) continue;
-            const double *cb = control + (size_t)cps[b] * ncomp;
+            const double *cb = control + (size_t)ch->cp[(size_t)rl[live[k] >> 6] * nc + (live[k] & 63)] * ncomp;
             for (int d = 0; d < rows; ++d)
                 for (int c = 0; c < ncomp; ++c) out[d * ncomp + c] += val[d] * (cb[c] - ref[c]);
         }
@@ -1830,9 +1919,32 @@ static osdm_status eval_spline(const osdm_patch_table *t, int p, double u, doubl
     return OSDM_OK;
 }
 
+void osdm_patch_fill_points(const osdm_patch_table *t, int p, const double *control, int ncomp, double *fc)
+{
+    const osdm_patch *P = &t->patch[p];
+    if (P->fillp < 0) return;
+    const osdm_fill *F = &t->fill[t->fillpatch[P->fillp].fill];
+    const double *C = t->fill_coef + F->coef_off;
+    const int *cl = t->fill_cp + F->cp_off;
+    const double *ref = control + (size_t)t->cv[P->cv_off] * ncomp;
+    for (int c = 0; c < ncomp; ++c)
+        for (int q = 0; q < OSDM_FILL_NMONO; ++q) {
+            double a = 0;
+            for (int l = 0; l < F->ncp; ++l) a += C[q * F->ncp + l] * (control[(size_t)cl[l] * ncomp + c] - ref[c]);
+            fc[q * ncomp + c] = a;
+        }
+}
+
 osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
                             const double *control, int ncomp, const double *bez, double *out, int *fast,
                             osdm_patch_ws *ws, osdm_error *err)
+{
+    return osdm_patch_eval_pre(t, p, u, v, nderiv, force_full, control, ncomp, bez, NULL, out, fast, ws, err);
+}
+
+osdm_status osdm_patch_eval_pre(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
+                                const double *control, int ncomp, const double *bez, const double *fc, double *out,
+                                int *fast, osdm_patch_ws *ws, osdm_error *err)
 {
     const osdm_patch *P = &t->patch[p];
     double x[2];
@@ -1855,8 +1967,13 @@ osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v
     for (int c = 0; c < ncomp; ++c) {
         double J[6] = {ref[c], 0, 0, 0, 0, 0}, f[6] = {0, 0, 0, 0, 0, 0}, o[6];
         for (int q = 0; q < OSDM_FILL_NMONO; ++q) {
-            double a = 0;
-            for (int l = 0; l < F->ncp; ++l) a += C[q * F->ncp + l] * (control[(size_t)cl[l] * ncomp + c] - ref[c]);
+            double a;
+            if (fc) {
+                a = fc[q * ncomp + c];
+            } else {
+                a = 0;
+                for (int l = 0; l < F->ncp; ++l) a += C[q * F->ncp + l] * (control[(size_t)cl[l] * ncomp + c] - ref[c]);
+            }
             for (int d = 0; d < rows; ++d) J[d] += a * mono[6 * q + d];
         }
         for (int d = 0; d < rows; ++d) {

@@ -155,6 +155,9 @@ typedef struct osdm_patch_table {
     short dn2[OSDM_PATCH_MAX_COEF][6]; /* pairs (0,0) (0,1) (0,2) (1,1) (1,2) (2,2) */
     double multi[3][OSDM_PATCH_MAX_COEF]; /* multinomial coefficients of levels n, n-1, n-2 */
     int lvl_exp[3][OSDM_PATCH_MAX_COEF][3]; /* exponents of each index of levels n, n-1, n-2 */
+    struct osdm_dms_cells **cells; /* npatches: compiled evaluation per patch (dms_cells.h), NULL entries fall back */
+    size_t cells_bytes;     /* their size (included in bytes) */
+    unsigned long long *cells_chart_saved; /* a saved spline's: its charts' cells bytes (checked as they compile) */
 } osdm_patch_table;
 
 osdm_status osdm_patch_table_create(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
@@ -174,6 +177,7 @@ typedef struct osdm_patch_saved {
     int *chart_faces;       /* ncharts: faces of each chart's domain */
     int *chart_nodes;       /* ncharts: nodes of its DMS graph */
     unsigned long long *chart_graph_bytes; /* ncharts: osdm_dms_graph_bytes of it */
+    unsigned long long *chart_cells_bytes; /* ncharts: the cells of its patches (osdm_patch_cells_chart_bytes) */
     int nfills;
     osdm_patch_saved_fill *fill; /* nfills, in the table's order */
 } osdm_patch_saved;
@@ -198,17 +202,32 @@ osdm_status osdm_patch_table_create_saved(const osdm_mesh *m, const osdm_atlas *
 osdm_status osdm_patch_chart_domain(const osdm_patch_table *t, int c, const osdm_dms_domain **dom, osdm_error *err);
 /* Charts whose domain is compiled (all of them except a saved spline's not yet used ones). */
 int osdm_patch_num_compiled_charts(const osdm_patch_table *t);
+/* The per-patch compiled evaluation (patch_cells.c): built last by osdm_patch_table_create
+ * (threads as its options), freed by osdm_patch_table_free. A saved spline's table (lazy
+ * charts) starts without: osdm_patch_cells_build only allocates the array and takes the
+ * cells' size from the saved figures, and osdm_patch_cells_build_chart builds the cells of
+ * chart c's patches when the chart compiles (checked against the saved size). */
+osdm_status osdm_patch_cells_build(osdm_patch_table *t, int threads, const unsigned long long *saved_chart_bytes,
+                                   osdm_error *err);
+osdm_status osdm_patch_cells_build_chart(const osdm_patch_table *t, int c, const osdm_dms_domain *dom,
+                                         osdm_error *err);
+/* The cells' bytes of chart c's patches (what a saved spline records). */
+size_t osdm_patch_cells_chart_bytes(const osdm_patch_table *t, int c);
+void osdm_patch_cells_free(osdm_patch_table *t);
 
 /* Scratch of one thread: one DMS workspace per chart, made on first use. */
 typedef struct osdm_patch_ws osdm_patch_ws;
 osdm_status osdm_patch_ws_create(const osdm_patch_table *t, osdm_patch_ws **out, osdm_error *err);
 void osdm_patch_ws_destroy(osdm_patch_ws *ws);
 
-/* 1 if (u, v) of patch p lies in its core (evaluated by the fast path). */
+/* 1 if (u, v) of patch p lies in its core (evaluated by the fast path): the core
+ * test of core_lo, or a compiled cell where the spline is the core polynomial. */
 int osdm_patch_in_core(const osdm_patch_table *t, int p, double u, double v);
 
 /* Basis weights of patch p at (u, v): w[d * ncv + i] for control point cv[cv_off + i].
- * force_full: use the full recurrence even on the core. *fast (may be NULL) tells
+ * force_full: 0 the fastest path; 1 the full recurrence even on the core (the compiled
+ * cells, which compute the graph walk's arithmetic exactly, where they apply); 2 the
+ * plain graph walk of osdm_dms_eval_faces everywhere (tests). *fast (may be NULL) tells
  * which path ran. (u, v) outside the triangle are evaluated in the same
  * development (meaningful near the face). */
 osdm_status osdm_patch_eval_basis(const osdm_patch_table *t, int p, double u, double v, int nderiv,
@@ -224,6 +243,14 @@ void osdm_patch_bezier_points(const osdm_patch_table *t, int p, const double *co
 osdm_status osdm_patch_eval(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
                             const double *control, int ncomp, const double *bez, double *out, int *fast,
                             osdm_patch_ws *ws, osdm_error *err);
+
+/* The fill polynomial's monomial coefficients of fill patch p on control data, relative to the
+ * patch's first control point: fc[m * ncomp + c], m < OSDM_FILL_NMONO (nothing for other patches). */
+void osdm_patch_fill_points(const osdm_patch_table *t, int p, const double *control, int ncomp, double *fc);
+/* osdm_patch_eval with those coefficients given (fc, or NULL: computed here); the same results. */
+osdm_status osdm_patch_eval_pre(const osdm_patch_table *t, int p, double u, double v, int nderiv, int force_full,
+                                const double *control, int ncomp, const double *bez, const double *fc, double *out,
+                                int *fast, osdm_patch_ws *ws, osdm_error *err);
 
 /* Internal view of a spline (spline.c). */
 const osdm_mesh *osdm_spline_mesh(const osdm_spline *s);

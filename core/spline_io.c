@@ -43,6 +43,7 @@ void osdm_patch_saved_free(osdm_patch_saved *t)
     free(t->chart_faces);
     free(t->chart_nodes);
     free(t->chart_graph_bytes);
+    free(t->chart_cells_bytes);
     if (t->fill && t->nfills > 0) free(t->fill[0].coef); /* one block for all the fills (read_table) */
     free(t->fill);
     memset(t, 0, sizeof *t);
@@ -252,6 +253,8 @@ osdm_status osdm_spline_save(const osdm_spline *s, void **buf, size_t *size, osd
         put_i32(&w, t->chart[c].nfaces);
         put_i32(&w, t->chart[c].nodes);
         put_u64(&w, (uint64_t)t->chart[c].graph_bytes);
+        put_u64(&w, t->cells_chart_saved ? (uint64_t)t->cells_chart_saved[c]
+                                         : (uint64_t)osdm_patch_cells_chart_bytes(t, c));
     }
     for (int i = 0; i < t->nfills; ++i) {
         put_i32(&w, t->fill[i].cone);
@@ -818,7 +821,7 @@ static osdm_status read_table(rbuf *r, osdm_spline_parts *o, osdm_error *err)
     rbuf b;
     osdm_status st = section(r, "PTBL", ANY_SIZE, &b, err);
     if (st) return st;
-    const uint64_t fixed = 16 + 16 * (uint64_t)ncharts + 8 * (uint64_t)nfills;
+    const uint64_t fixed = 16 + 24 * (uint64_t)ncharts + 8 * (uint64_t)nfills;
     if (b.n < fixed)
         return CORRUPT("section PTBL has %zu bytes, its counts give at least %llu", b.n, (unsigned long long)fixed);
     b.at = 16;
@@ -827,8 +830,9 @@ static osdm_status read_table(rbuf *r, osdm_spline_parts *o, osdm_error *err)
     t->chart_faces = alloc((size_t)ncharts, sizeof(int));
     t->chart_nodes = alloc((size_t)ncharts, sizeof(int));
     t->chart_graph_bytes = alloc((size_t)ncharts, sizeof(unsigned long long));
+    t->chart_cells_bytes = alloc((size_t)ncharts, sizeof(unsigned long long));
     t->fill = calloc((size_t)(nfills > 0 ? nfills : 1), sizeof *t->fill);
-    if (!t->chart_faces || !t->chart_nodes || !t->chart_graph_bytes || !t->fill)
+    if (!t->chart_faces || !t->chart_nodes || !t->chart_graph_bytes || !t->chart_cells_bytes || !t->fill)
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     for (int i = 0; i < ncharts; ++i) {
         uint64_t bytes = 0;
@@ -836,6 +840,10 @@ static osdm_status read_table(rbuf *r, osdm_spline_parts *o, osdm_error *err)
         get_i32(&b, &t->chart_nodes[i]);
         get(&b, &bytes, 8);
         t->chart_graph_bytes[i] = bytes;
+        uint64_t cb = 0;
+        get(&b, &cb, 8);
+        t->chart_cells_bytes[i] = cb;
+        if (cb > (1ull << 40)) return CORRUPT("chart %d: %llu cells bytes", i, (unsigned long long)cb);
         /* a chart's domain holds distinct faces; a graph has at least a node per face and is
          * far below 2^40 bytes */
         if (t->chart_faces[i] < 1 || t->chart_faces[i] > m->nf || t->chart_nodes[i] < t->chart_faces[i] ||

@@ -320,7 +320,11 @@ static void test_lazy_charts(void **state)
         double *uv = malloc(sizeof(double) * 6 * (size_t)nf), *out = malloc(sizeof(double) * 18 * (size_t)nf);
         for (int f = 0; f < nf; ++f) {
             const int p = lt->patch_of_face[f];
-            if (p < 0 || lt->patch[p].fillp >= 0 || !osdm_patch_in_core(lt, p, 1.0 / 3, 1.0 / 3)) continue;
+            /* (the core proper, core_lo: points of the compiled core cells around it need the chart) */
+            const osdm_patch *P = p >= 0 ? &lt->patch[p] : NULL;
+            if (!P || P->fillp >= 0 || P->bez_off < 0 || !(1.0 / 3 > P->core_lo[0] && 1.0 / 3 > P->core_lo[1] &&
+                                                         1.0 / 3 > P->core_lo[2]))
+                continue;
             faces[n] = f;
             uv[2 * n] = uv[2 * n + 1] = 1.0 / 3;
             ++n;
@@ -660,7 +664,7 @@ static void test_validation(void **state)
         {off[6] + 16 + 4, -1, "patch table counts"},           /* PTBL nfills */
         {off[6] + 16 + 12, 1, "patch table counts"},           /* PTBL reserved */
         {off[6] + 16 + 16, 0, "chart 0: 0 faces"},             /* chart 0's faces */
-        {off[6] + 16 + 16 + 16, pt->chart[1].nfaces + 1, "chart 1 has"}, /* in range, not the rebuilt table's */
+        {off[6] + 16 + 16 + 24, pt->chart[1].nfaces + 1, "chart 1 has"}, /* in range, not the rebuilt table's */
         {off[6] + 16 + 16 + 4, pt->chart[0].nfaces - 1, "graph nodes"}, /* fewer nodes than faces */
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
@@ -718,7 +722,7 @@ static void test_validation(void **state)
         size_t eo[NSEC];
         assert_int_equal(section_offsets(e->buf, e->size, eo), 0);
         unsigned char *q = malloc(e->size);
-        const size_t fills = eo[6] + 16 + 16 + 16 * (size_t)et->ncharts;
+        const size_t fills = eo[6] + 16 + 16 + 24 * (size_t)et->ncharts;
         memcpy(q, e->buf, e->size);
         memcpy(q + fills, &(int){et->fill[0].cone + 1}, 4);
         reseal(q, e->size);

@@ -117,16 +117,17 @@
  *     The per-vertex / per-edge / per-face maps to control points are not stored: they
  *     follow from the mesh, the atlas's in_domain and the degree, and the loader
  *     recomputes them and requires the counts and every key to agree with them.
- *   "PTBL"  the patch table's saved figures (16 + 16 ncharts + 8 nfills + 8 nmono S bytes,
+ *   "PTBL"  the patch table's saved figures (16 + 24 ncharts + 8 nfills + 8 nmono S bytes,
  *           S the sum of the fills' ncp)
  *       i32 ncharts        shared developments (DMS domains), 0 .. nf
  *       i32 nfills         fills of singular disks, 0 .. nv
  *       i32 nmono          monomials of a fill polynomial (fill.h OSDM_FILL_NMONO; another
  *                          count is refused with OSDM_ERR_VERSION)
  *       i32 reserved       0
- *       ncharts records, 16 bytes each: i32 faces (of the chart's domain, 1 .. nf),
+ *       ncharts records, 24 bytes each: i32 faces (of the chart's domain, 1 .. nf),
  *           i32 nodes (of its DMS graph, >= faces), u64 graph_bytes (osdm_dms_graph_bytes,
- *           nodes .. 2^40)
+ *           nodes .. 2^40), u64 cells_bytes (the compiled cells of its patches, core/dms_cells.h,
+ *           0 .. 2^40; built with the chart and checked against this)
  *       nfills records, 8 bytes each: i32 cone (index among the atlas's cones, 0 .. nv - 1),
  *           i32 ncp (the fill's control points, 1 .. CNET ncp)
  *       f64 coef[nmono S]          each fill's block in turn, monomial m's coefficient on
