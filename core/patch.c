@@ -1578,7 +1578,8 @@ patches_done:
             goto done;
         }
     if ((st = build_fills(out, m, a, k, saved, err))) goto done;
-    if ((st = osdm_patch_cells_build(out, nt, saved ? saved->chart_cells_bytes : NULL, err))) goto done;
+    if (!(opt && opt->no_cells) && (st = osdm_patch_cells_build(out, nt, saved ? saved->chart_cells_bytes : NULL, err)))
+        goto done;
 done:
     if (layouts)
         for (int c = 0; c < nlayouts; ++c) layout_free(&layouts[c]);

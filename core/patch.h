@@ -126,6 +126,7 @@ typedef struct osdm_fill {
 typedef struct osdm_patch_options {
     int chart_faces;        /* <= 0: OSDM_PATCH_DEFAULT_CHART_FACES */
     int threads;            /* construction threads, 0 = all */
+    int no_cells;           /* 1: no compiled cells (patch_cells.c): less memory, slower evaluation */
 } osdm_patch_options;
 
 typedef struct osdm_patch_table {

@@ -99,6 +99,9 @@ osdm_status osdm_patch_cells_build(osdm_patch_table *t, int threads, const unsig
     t->cells_bytes = 0;
     if (t->npatches == 0) return OSDM_OK;
     if (saved_chart_bytes) { /* lazy: built chart by chart as they compile (osdm_patch_cells_build_chart) */
+        unsigned long long any = 0;
+        for (int c = 0; c < t->ncharts; ++c) any |= saved_chart_bytes[c];
+        if (!any) return OSDM_OK; /* saved without cells (osdm_spline_options.compact) */
         t->cells = calloc((size_t)t->npatches, sizeof *t->cells);
         t->cells_chart_saved = malloc(sizeof *t->cells_chart_saved * (size_t)(t->ncharts + 1));
         if (!t->cells || !t->cells_chart_saved) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "patch cells: out of memory");

@@ -657,7 +657,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     if ((st = osdm_controlnet_create(s->dm, &s->at, &s->kn, &s->cn, err))) goto fail;
     if (s->dm->nv > mesh->nv && (st = compose_stencils(s, err))) goto fail;
     double t5 = now_s();
-    osdm_patch_options po = {o.chart_faces, o.threads};
+    osdm_patch_options po = {o.chart_faces, o.threads, o.compact != 0};
     if ((st = osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
     if ((st = osdm_poles_create(s->base, s->dm, &s->at, &s->pt, s->pole_vertex, s->npoles, &s->poles, NULL, err)))
         goto fail;
@@ -1054,7 +1054,7 @@ osdm_status osdm_spline_assemble(osdm_spline_parts *p, int threads, osdm_spline 
         s->base = s->rm;
     }
     double t0 = now_s();
-    osdm_patch_options po = {s->chart_faces, threads};
+    osdm_patch_options po = {s->chart_faces, threads, 0};
     st = has_table ? osdm_patch_table_create_saved(s->dm, &s->at, &s->kn, &s->cn, &po, &table, &s->pt, err)
                    : osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err);
     osdm_patch_saved_free(&table);

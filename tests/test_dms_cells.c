@@ -137,11 +137,62 @@ static void test_eight(void **state)
     check_mesh("eight.off", 6, 5);
 }
 
+/* osdm_spline_options.compact: no cells at all, the same surface to rounding (eight.off, fills
+ * included), through the public batched evaluation. */
+static void test_compact(void **state)
+{
+    (void)state;
+    osdm_mesh *m = st_load_shared("eight.off");
+    assert_non_null(m);
+    st_spline c;
+    assert_int_equal(st_build(&c, m, 3, 0), 0);
+    osdm_spline_options o;
+    osdm_spline_options_default(&o);
+    o.compact = 1;
+    osdm_spline *k = NULL;
+    osdm_error err;
+    assert_int_equal(osdm_spline_create(m, &o, &k, &err), OSDM_OK);
+    assert_null(osdm_spline_patch_table(k)->cells);
+    osdm_spline_info a, b;
+    osdm_spline_get_info(c.s, &a);
+    osdm_spline_get_info(k, &b);
+    assert_true(b.memory_bytes < 0.7 * a.memory_bytes);
+    const int nf = osdm_mesh_num_triangles(m), n = 4 * nf;
+    int *faces = malloc(sizeof(int) * (size_t)n);
+    double *uv = malloc(sizeof(double) * 2 * (size_t)n), *r1 = malloc(sizeof(double) * 9 * (size_t)n),
+           *r2 = malloc(sizeof(double) * 9 * (size_t)n);
+    st_rng r = {77};
+    for (int i = 0; i < n; ++i) {
+        faces[i] = i / 4;
+        st_rnd_uv(&r, 0.0, &uv[2 * i], &uv[2 * i + 1]);
+    }
+    osdm_eval_output o1 = {r1, r1 + 3 * (size_t)n, r1 + 6 * (size_t)n, NULL, NULL, NULL};
+    osdm_eval_output o2 = {r2, r2 + 3 * (size_t)n, r2 + 6 * (size_t)n, NULL, NULL, NULL};
+    assert_int_equal(osdm_spline_evaluate(c.s, n, faces, uv, c.ctrl, 3, &o1, 0, &err), OSDM_OK);
+    assert_int_equal(osdm_spline_evaluate(k, n, faces, uv, c.ctrl, 3, &o2, 0, &err), OSDM_OK);
+    double worst = 0, scale = 0;
+    for (int i = 0; i < 9 * n; ++i) {
+        worst = fmax(worst, fabs(r1[i] - r2[i]));
+        scale = fmax(scale, fabs(r1[i]));
+    }
+    print_message("eight.off compact: memory %.1f -> %.1f MB, P Du Dv agree to %.2g of their largest value\n",
+                  a.memory_bytes / 1e6, b.memory_bytes / 1e6, worst / scale);
+    assert_true(worst <= 1e-12 * scale);
+    free(faces);
+    free(uv);
+    free(r1);
+    free(r2);
+    osdm_spline_destroy(k);
+    st_free(&c);
+    osdm_mesh_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_torus),
         cmocka_unit_test(test_eight),
+        cmocka_unit_test(test_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -51,6 +51,9 @@ typedef struct osdm_spline_options {
     int threads;                  /* construction threads; 0 = all available */
     int chart_faces;              /* faces per shared development (memory / speed trade-off, see
                                      core/patch.h); 0 = default, 1 = one development per face */
+    int compact;                  /* 1: no compiled evaluation cells (core/dms_cells.h): about half
+                                     less memory per patch, evaluation 2-3x slower; same results
+                                     up to rounding (the cells' core polynomial vs the recurrence) */
 } osdm_spline_options;
 
 void osdm_spline_options_default(osdm_spline_options *opt);
