@@ -143,6 +143,7 @@ static osdm_status finish_figures(osdm_spline *s, osdm_error *err)
     }
     free(covered);
     in->degree = s->degree;
+    in->compiled_cells = s->pt.cells != NULL;
     in->control_points = s->cn.ncp;
     in->patches = in->fill_patches = 0;
     for (int f = 0; f < s->m->nf; ++f) {
@@ -657,7 +658,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     if ((st = osdm_controlnet_create(s->dm, &s->at, &s->kn, &s->cn, err))) goto fail;
     if (s->dm->nv > mesh->nv && (st = compose_stencils(s, err))) goto fail;
     double t5 = now_s();
-    osdm_patch_options po = {o.chart_faces, o.threads, o.compact != 0};
+    osdm_patch_options po = {o.chart_faces, o.threads, o.compact != 0 || mesh->nf > OSDM_SPLINE_CELLS_MAX_FACES};
     if ((st = osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
     if ((st = osdm_poles_create(s->base, s->dm, &s->at, &s->pt, s->pole_vertex, s->npoles, &s->poles, NULL, err)))
         goto fail;

@@ -172,6 +172,7 @@ int cmd_info(int argc, char **argv)
         cJSON_AddNumberToObject(o, "memory_bytes", si.memory_bytes);
         cJSON_AddNumberToObject(o, "memory_bytes_per_patch", si.patches ? si.memory_bytes / si.patches : 0);
         cJSON_AddNumberToObject(o, "workspace_bytes_per_thread", si.workspace_bytes);
+        cJSON_AddBoolToObject(o, "compiled_cells", si.compiled_cells);
     }
     cJSON *tm = no_timings ? NULL : cJSON_AddObjectToObject(o, "timings");
     if (tm) {

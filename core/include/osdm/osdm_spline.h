@@ -52,9 +52,13 @@ typedef struct osdm_spline_options {
     int chart_faces;              /* faces per shared development (memory / speed trade-off, see
                                      core/patch.h); 0 = default, 1 = one development per face */
     int compact;                  /* 1: no compiled evaluation cells (core/dms_cells.h): about half
-                                     less memory per patch, evaluation 2-3x slower; same results
-                                     up to rounding (the cells' core polynomial vs the recurrence) */
+                                     the memory per patch, evaluation 2-3x slower; same results
+                                     up to rounding (the cells' core polynomial vs the recurrence).
+                                     0 (default): cells up to OSDM_SPLINE_CELLS_MAX_FACES faces,
+                                     none above (a 10^6-face mesh would need ~30 GB with them) */
 } osdm_spline_options;
+
+#define OSDM_SPLINE_CELLS_MAX_FACES 250000
 
 void osdm_spline_options_default(osdm_spline_options *opt);
 
@@ -156,6 +160,7 @@ typedef struct osdm_spline_info {
     double memory_bytes;          /* everything evaluation needs (control net, patches, DMS graphs) */
     double memory_bytes_graph;    /* of which the compiled DMS graphs */
     double workspace_bytes;       /* evaluation scratch of one thread that has touched every face */
+    int compiled_cells;           /* 1: evaluation uses the compiled cells (see osdm_spline_options.compact) */
     int holomorphic_components;   /* components covered by the holomorphic atlas */
     int cone_components;          /* components covered by the flat cone-metric atlas */
     int uncovered_components;     /* components neither covers (closed genus 0 for now) */
