@@ -163,6 +163,60 @@ int osdm_refinement_vertex_stencil(const osdm_refinement *r, int v, int *idx, do
     return n;
 }
 
+osdm_status osdm_atlas_refine(const osdm_refinement *r, const osdm_mesh *rm, const osdm_atlas *a, osdm_atlas *out,
+                              osdm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    const int nf = rm->nf, nv = rm->nv;
+    out->nf = nf;
+    out->nv = nv;
+    out->translation_only = a->translation_only;
+    out->corner = malloc(sizeof(double) * 6 * (size_t)nf);
+    out->to_face = malloc(sizeof(osdm_rigid2) * 3 * (size_t)nf);
+    out->in_domain = malloc((size_t)nf);
+    out->flipped = calloc((size_t)nf + 1, 1);
+    out->vertex_order = calloc((size_t)nv, sizeof(int));
+    out->angle_sum = calloc((size_t)nv, sizeof(double));
+    if (!out->corner || !out->to_face || !out->in_domain || !out->flipped || !out->vertex_order || !out->angle_sum) {
+        osdm_atlas_free(out);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    for (int t = 0; t < nf; ++t) {
+        const int P = r->parent[t];
+        const double *q = a->corner + 6 * P;
+        for (int k = 0; k < 3; ++k) {
+            const double *l = r->bary + 9 * t + 3 * k;
+            out->corner[6 * t + 2 * k] = l[0] * q[0] + l[1] * q[2] + l[2] * q[4];
+            out->corner[6 * t + 2 * k + 1] = l[0] * q[1] + l[1] * q[3] + l[2] * q[5];
+        }
+        out->in_domain[t] = a->in_domain[P];
+        out->flipped[t] = a->flipped[P];
+    }
+    for (int h = 0; h < 3 * nf; ++h) {
+        const int g = rm->twin[h], T = h / 3;
+        out->to_face[h] = osdm_rigid2_identity();
+        if (g < 0 || r->parent[g / 3] == r->parent[T] || !out->in_domain[T] || !out->in_domain[g / 3]) continue;
+        if (out->translation_only) { /* origin(h) is corner h % 3 of T and corner (g % 3 + 1) % 3 of U */
+            const double *p = out->corner + 6 * T + 2 * (h % 3), *q = out->corner + 6 * (g / 3) + 2 * ((g % 3 + 1) % 3);
+            osdm_rigid2 m = {1, 0, p[0] - q[0], p[1] - q[1]};
+            out->to_face[h] = m;
+        } else {
+            out->to_face[h] = osdm_atlas_rigid_across(out, h, g);
+        }
+    }
+    for (int v = 0; v < nv && v < a->nv; ++v) out->vertex_order[v] = a->vertex_order[v];
+    for (int t = 0; t < nf; ++t) {
+        if (!out->in_domain[t]) continue;
+        const double *c = out->corner + 6 * t;
+        for (int k = 0; k < 3; ++k) {
+            const double *p = c + 2 * k, *q = c + 2 * ((k + 1) % 3), *w = c + 2 * ((k + 2) % 3);
+            const double ax = q[0] - p[0], ay = q[1] - p[1], bx = w[0] - p[0], by = w[1] - p[1];
+            out->angle_sum[rm->tri[3 * t + k]] += atan2(ax * by - ay * bx, ax * bx + ay * by);
+        }
+    }
+    return OSDM_OK;
+}
+
 /* Inverse of the 3 x 3 matrix B (rows: the child's corners over the parent's barycentrics). */
 static int invert3(const double *B, double *inv)
 {

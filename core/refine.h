@@ -25,6 +25,7 @@
 
 #include <stddef.h>
 
+#include "atlas.h"
 #include "mesh.h"
 
 typedef struct osdm_refinement {
@@ -52,6 +53,16 @@ osdm_status osdm_refinement_mesh(const osdm_refinement *r, osdm_mesh **out, osdm
 /* The stencil of refined vertex v over input vertices (idx, w: at most cap entries, equal
  * indices merged); returns the count, or -1 if cap is too small. */
 int osdm_refinement_vertex_stencil(const osdm_refinement *r, int v, int *idx, double *w, int cap);
+
+/* The atlas of the refined mesh rm (made from r) from the input's atlas a, the frames
+ * subdivided: each child lives in its parent's frame, its corners the parent's corners at
+ * the child's barycentric coordinates (so the spline's domain is the same plane pieces);
+ * transitions are the identity between children of one parent and, between children of
+ * two parents, a translation matching the shared vertex (translation atlases: it stays
+ * one) or the rigid map matching the shared edge. Input vertices keep their order; angle
+ * sums are recomputed. */
+osdm_status osdm_atlas_refine(const osdm_refinement *r, const osdm_mesh *rm, const osdm_atlas *a, osdm_atlas *out,
+                              osdm_error *err);
 
 /* Input face -> children, with the inverse barycentric matrices for locating points. */
 typedef struct osdm_facemap {

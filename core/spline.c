@@ -269,6 +269,26 @@ static osdm_status refine_pole_star(osdm_spline *s, const osdm_mesh *m0, int v, 
     return OSDM_OK;
 }
 
+/* The stars of the holomorphic atlas's singular points split 1-to-4, `rounds` times, and the
+ * atlas's frames subdivided with them (refine.h): the zeros stay where they are, their
+ * stars and so their fills get smaller. */
+static osdm_status refine_singular(osdm_spline *s, int rounds, osdm_error *err)
+{
+    osdm_status st = osdm_refinement_init(s->m, &s->ref, err);
+    for (int i = 0; i < s->h.nsing && !st; ++i)
+        for (int r = 0; r < rounds && !st; ++r) {
+            int nb[OSDM_PATCH_MAX_RING], ln[2 * OSDM_PATCH_MAX_RING], nl;
+            const int n = star_of(&s->ref, s->h.sing[i].vertex, nb, ln, OSDM_PATCH_MAX_RING, &nl);
+            if (split_star_once(&s->ref, s->h.sing[i].vertex, nb, n, ln, nl, err)) st = OSDM_ERR_OUT_OF_MEMORY;
+        }
+    if (st || (st = osdm_refinement_mesh(&s->ref, &s->rm, err))) return st;
+    osdm_atlas ra;
+    if ((st = osdm_atlas_refine(&s->ref, s->rm, &s->at, &ra, err))) return st;
+    osdm_atlas_free(&s->at);
+    s->at = ra;
+    return OSDM_OK;
+}
+
 /* The flat cone-metric atlas (conemetric.h) on the components the holomorphic atlas
  * does not cover (all of them when there is none), merged into s->at. A closed genus-0
  * component loses the star of its pole vertex (pole.h), with a free rim. Where the
@@ -640,6 +660,9 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
         if ((st = osdm_atlas_from_holomorphic(mesh, &s->h, &s->at, err))) goto fail;
         if ((st = regularize(s, err))) goto fail;
     }
+    if (use_holo && !use_cone && o.singular_refinement > 0 && s->h.nsing > 0 &&
+        (st = refine_singular(s, o.singular_refinement, err)))
+        goto fail;
     if (use_cone && (st = add_cone_atlas(s, use_holo, err))) goto fail;
     s->base = s->dm = s->rm ? s->rm : mesh;
     if (s->npoles > 0 && (st = cut_stars(s, err))) goto fail;

@@ -42,6 +42,8 @@ static const char usage_text[] =
     "  --knot-fraction F         knot cloud radius / distance to the nearest opposite edge (default 0.2)\n"
     "  --form-coefficients C,... the holomorphic form sum_i c_i (h_i + i *h_i) instead of the most\n"
     "                            uniform one (2g numbers per component; see info's conformal.coefficients)\n"
+    "  --refine-singular N       split the star of each zero of the holomorphic form 1-to-4, N times\n"
+    "                            (the frames subdivided, the zeros kept): smaller singular disks\n"
     "  --compact                 no compiled evaluation cells: about half the memory per patch,\n"
     "                            evaluation 2-3x slower (for very large meshes)\n"
     "  --max-faces N             refuse a mesh file with more than N faces (default 100000000),\n"
@@ -55,7 +57,7 @@ static const char usage_text[] =
 
 const char cli_common_help[] =
     "  --degree 2|3  --atlas auto|holomorphic|cone  --threads N  --knot-fraction F\n"
-    "  --form-coefficients C,...  --compact  --max-faces N  --max-vertices N   (see 'osdm help')\n";
+    "  --form-coefficients C,...  --refine-singular N  --compact  --max-faces N  --max-vertices N   (see 'osdm help')\n";
 
 /* The read limits of --max-faces / --max-vertices: one command runs per process, and
  * cli_load_mesh, called by every command after its options are parsed, reads them. */
@@ -120,6 +122,13 @@ int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options
         }
         return 1;
     }
+    if (!strcmp(a, "--refine-singular")) {
+        if (!has) return cli_usage_error("%s: --refine-singular needs a value", cmd), -1;
+        long r = strtol(argv[++*i], &end, 10);
+        if (*end || r < 0 || r > 4) return cli_usage_error("%s: --refine-singular must be 0 to 4", cmd), -1;
+        o->refine_singular = (int)r;
+        return 1;
+    }
     if (!strcmp(a, "--compact")) {
         o->compact = 1;
         return 1;
@@ -155,6 +164,7 @@ osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spli
     osdm_spline_options_default(&so);
     so.degree = o->degree;
     so.compact = o->compact;
+    so.singular_refinement = o->refine_singular;
     so.threads = o->threads;
     if (o->knot_fraction > 0) so.knot_fraction = o->knot_fraction;
     if (o->num_form_coefficients > 0) {

@@ -51,6 +51,10 @@ typedef struct osdm_spline_options {
     int threads;                  /* construction threads; 0 = all available */
     int chart_faces;              /* faces per shared development (memory / speed trade-off, see
                                      core/patch.h); 0 = default, 1 = one development per face */
+    int singular_refinement;      /* holomorphic atlas: rounds of 1-to-4 refinement of the star of
+                                     each singular point, the atlas's frames subdivided (the zeros
+                                     stay put): smaller singular disks; 0 = none. Ignored on meshes
+                                     that also take the cone metric. */
     int compact;                  /* 1: no compiled evaluation cells (core/dms_cells.h): about half
                                      the memory per patch, evaluation 2-3x slower; same results
                                      up to rounding (the cells' core polynomial vs the recurrence).

@@ -1,0 +1,105 @@
+/* test_spline_refined.c: the holomorphic atlas with its singular points' stars refined
+ * (osdm_spline_options.singular_refinement, core/refine.h: the frames subdivided, the
+ * zeros kept) on the closed dev meshes of genus 2, 3 and 4 (issue 5): every face
+ * evaluable with partition of unity, the fills' rim figures (position gap, normal jump
+ * across every edge of a fill face), derivatives against central differences there,
+ * singular area <= 1 % with two rounds (reported beside the unrefined figure), and the
+ * largest |H| in the disks reported against the surface's 95th percentile. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "spline_fillcheck.h"
+
+static void check_refined(const char *name)
+{
+    osdm_mesh *m = st_load_shared(name);
+    assert_non_null(m);
+    osdm_error err;
+    double area0;
+    {
+        st_spline c0;
+        assert_int_equal(st_build(&c0, m, 3, 0), 0);
+        assert_int_equal(osdm_spline_singular_area_fraction(c0.s, &area0, &err), OSDM_OK);
+        st_free(&c0);
+    }
+    st_spline c;
+    memset(&c, 0, sizeof c);
+    c.m = m;
+    osdm_spline_options o;
+    osdm_spline_options_default(&o);
+    o.singular_refinement = 2;
+    assert_int_equal(osdm_spline_create(m, &o, &c.s, &err), OSDM_OK);
+    c.pt = osdm_spline_patch_table(c.s);
+    const int ncp = osdm_spline_num_control_points(c.s);
+    c.ctrl = malloc(sizeof(double) * 3 * (size_t)ncp);
+    assert_int_equal(osdm_spline_control_values(c.s, osdm_mesh_positions(m), 3, c.ctrl, &err), OSDM_OK);
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int v = 0; v < m->nv; ++v)
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = fmin(lo[k], m->pos[3 * v + k]);
+            hi[k] = fmax(hi[k], m->pos[3 * v + k]);
+        }
+    c.diag = sqrt(pow(hi[0] - lo[0], 2) + pow(hi[1] - lo[1], 2) + pow(hi[2] - lo[2], 2));
+    /* the orders still sum to 2g - 2 and the singular points are input vertices */
+    int sum = 0;
+    for (int i = 0; i < osdm_spline_num_singular_points(c.s); ++i) {
+        osdm_spline_singular_point z = osdm_spline_singular_point_at(c.s, i);
+        assert_true(z.vertex >= 0 && z.vertex < m->nv);
+        sum += z.order;
+    }
+    assert_int_equal(sum, 2 * osdm_mesh_totals(m).genus - 2);
+    const fill_figures F = fill_check(&c);
+    print_message("%s, 2 rounds of refinement: singular area %.3f %% (unrefined %.3f %%); partition of unity "
+                  "%.1e (derivatives %.1e); derivatives vs central differences %.1e (second %.1e); across %d "
+                  "edge points of fill faces: position %.1e (diagonal), normal %.1e rad; max |H| in the disks "
+                  "%.2f x the 95th percentile (the spline's own largest: %.2f x)\n",
+                  name, 100 * F.area, 100 * area0, F.pu, F.pud, F.dworst, F.d2worst, F.pairs, F.dp, F.dn,
+                  F.hmax_fill / F.p95, F.hmax / F.p95);
+    assert_true(F.area <= 0.01);
+    assert_true(F.area < area0);
+    assert_true(F.pu <= 1e-12);
+    assert_true(F.pud <= 1e-10); /* (derivative weights of the refined faces grow with the Jacobian) */
+    assert_true(F.dworst <= 1e-6);
+    assert_true(F.d2worst <= 1e-5);
+    assert_true(F.dp <= 1e-9);
+    assert_true(F.dn <= 1e-6);
+    free(c.ctrl);
+    osdm_spline_destroy(c.s);
+    osdm_mesh_destroy(m);
+}
+
+static void test_eight(void **state)
+{
+    (void)state;
+    check_refined("eight.off");
+}
+
+static void test_3holes(void **state)
+{
+    (void)state;
+    check_refined("3holes.off");
+}
+
+static void test_fertility(void **state)
+{
+    (void)state;
+    check_refined("fertility.off");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_eight),
+        cmocka_unit_test(test_3holes),
+        cmocka_unit_test(test_fertility),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
