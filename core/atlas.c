@@ -86,15 +86,7 @@ osdm_status osdm_atlas_from_holomorphic(const osdm_mesh *m, const osdm_holomorph
         if (g >= 0 && out->in_domain[hh / 3]) out->to_face[hh] = translation_across(out, hh, g);
     }
     /* Angle sums of the frames: 2 pi (k + 1) at a zero of order k. */
-    for (int t = 0; t < m->nf; ++t) {
-        if (!out->in_domain[t]) continue;
-        const double *c = out->corner + 6 * t;
-        for (int k = 0; k < 3; ++k) {
-            const double *p = c + 2 * k, *q = c + 2 * ((k + 1) % 3), *r = c + 2 * ((k + 2) % 3);
-            double ax = q[0] - p[0], ay = q[1] - p[1], bx = r[0] - p[0], by = r[1] - p[1];
-            out->angle_sum[m->tri[3 * t + k]] += atan2(ax * by - ay * bx, ax * bx + ay * by);
-        }
-    }
+    osdm_atlas_angle_sums(m, out);
     for (int v = 0; v < m->nv; ++v)
         out->vertex_order[v] = m->vert_he[v] >= 0 && out->in_domain[m->vert_he[v] / 3]
                                    ? (int)lround(out->angle_sum[v] / (2 * ATLAS_PI)) - 1
@@ -120,6 +112,20 @@ static int lay_out_corner(double a, double b, double c, double *x, double *y)
     }
     *y = 0.5 * sqrt(f) / c; /* 2 area / c, area = sqrt(f) / 4 */
     return 1;
+}
+
+void osdm_atlas_angle_sums(const osdm_mesh *m, osdm_atlas *a)
+{
+    for (int v = 0; v < a->nv; ++v) a->angle_sum[v] = 0;
+    for (int t = 0; t < m->nf; ++t) {
+        if (!a->in_domain[t]) continue;
+        const double *c = a->corner + 6 * t;
+        for (int k = 0; k < 3; ++k) {
+            const double *p = c + 2 * k, *q = c + 2 * ((k + 1) % 3), *r = c + 2 * ((k + 2) % 3);
+            double ax = q[0] - p[0], ay = q[1] - p[1], bx = r[0] - p[0], by = r[1] - p[1];
+            a->angle_sum[m->tri[3 * t + k]] += atan2(ax * by - ay * bx, ax * bx + ay * by);
+        }
+    }
 }
 
 osdm_rigid2 osdm_atlas_rigid_across(const osdm_atlas *a, int h, int g)
@@ -195,15 +201,7 @@ osdm_status osdm_atlas_from_metric(const osdm_mesh *m, const double *edge_length
             boundary[m->tri[osdm_he_next(hh)]] = 1;
         }
     }
-    for (int t = 0; t < m->nf; ++t) {
-        if (!out->in_domain[t]) continue;
-        const double *c = out->corner + 6 * t;
-        for (int k = 0; k < 3; ++k) {
-            const double *p = c + 2 * k, *q = c + 2 * ((k + 1) % 3), *r = c + 2 * ((k + 2) % 3);
-            double ax = q[0] - p[0], ay = q[1] - p[1], bx = r[0] - p[0], by = r[1] - p[1];
-            out->angle_sum[m->tri[3 * t + k]] += atan2(ax * by - ay * bx, ax * bx + ay * by);
-        }
-    }
+    osdm_atlas_angle_sums(m, out);
     for (int v = 0; v < m->nv; ++v) {
         if (vertex_order)
             out->vertex_order[v] = vertex_order[v];

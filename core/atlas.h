@@ -67,6 +67,9 @@ osdm_status osdm_atlas_from_metric(const osdm_mesh *m, const double *edge_length
                                    const int *vertex_order, osdm_atlas *out, osdm_error *err);
 void osdm_atlas_free(osdm_atlas *a);
 
+/* Total frame angle at each vertex over the domain faces (a->angle_sum, a->nv entries). */
+void osdm_atlas_angle_sums(const osdm_mesh *m, osdm_atlas *a);
+
 /* The rigid map from face(g)'s frame into face(h)'s frame (g = twin h, two faces of
  * one edge, their corners already laid out) taking the shared edge's endpoints onto
  * each other: rotation from the two edge directions, translation matching the midpoints. */

@@ -220,15 +220,7 @@ osdm_status osdm_phantom_extend(const osdm_mesh *m, const osdm_atlas *a, osdm_ph
         else if (g >= 0 && x->in_domain[h / 3] && x->in_domain[g / 3]) x->to_face[h] = osdm_atlas_rigid_across(x, h, g);
         else x->to_face[h] = osdm_rigid2_identity();
     }
-    for (int t = 0; t < nf; ++t) {
-        if (!x->in_domain[t]) continue;
-        const double *c = x->corner + 6 * t;
-        for (int k = 0; k < 3; ++k) {
-            const double *p = c + 2 * k, *q = c + 2 * ((k + 1) % 3), *r = c + 2 * ((k + 2) % 3);
-            double ax = q[0] - p[0], ay = q[1] - p[1], bx = r[0] - p[0], by = r[1] - p[1];
-            x->angle_sum[dm->tri[3 * t + k]] += atan2(ax * by - ay * bx, ax * bx + ay * by);
-        }
-    }
+    osdm_atlas_angle_sums(dm, x);
 done:
     free(pv);
     free(in_he);

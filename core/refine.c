@@ -205,15 +205,7 @@ osdm_status osdm_atlas_refine(const osdm_refinement *r, const osdm_mesh *rm, con
         }
     }
     for (int v = 0; v < nv && v < a->nv; ++v) out->vertex_order[v] = a->vertex_order[v];
-    for (int t = 0; t < nf; ++t) {
-        if (!out->in_domain[t]) continue;
-        const double *c = out->corner + 6 * t;
-        for (int k = 0; k < 3; ++k) {
-            const double *p = c + 2 * k, *q = c + 2 * ((k + 1) % 3), *w = c + 2 * ((k + 2) % 3);
-            const double ax = q[0] - p[0], ay = q[1] - p[1], bx = w[0] - p[0], by = w[1] - p[1];
-            out->angle_sum[rm->tri[3 * t + k]] += atan2(ax * by - ay * bx, ax * bx + ay * by);
-        }
-    }
+    osdm_atlas_angle_sums(rm, out);
     return OSDM_OK;
 }
 
