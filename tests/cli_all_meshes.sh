@@ -4,7 +4,7 @@
 # evaluates points of the first and last faces, `osdm tessellate` is a manifold surface
 # with the input's Euler characteristic and, for open inputs, boundary loops made of
 # closed curves (every boundary vertex on exactly two boundary edges), and `osdm compare`
-# runs on the small open and genus-0 ones. Then the single cone of genus >= 2 with
+# runs on the small open and genus-0 ones (where the build has it). Then the single cone of genus >= 2 with
 # --atlas cone (eight.off: one singular point of angle 6 pi) and its documented failure
 # on fertility.off (the flat metric diverges).
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
@@ -59,7 +59,10 @@ for M in "$MESHES"/*.off "$MESHES"/*.obj; do
     fi
 done
 
-for name in face.off eight.hole.off decimated-knight.off; do
+# (builds without OpenSubdiv / Embree have no compare)
+"$OSDM" compare "$MESHES/face.off" --json --samples 10 --rate 1 --no-bench >/dev/null 2>"$T/err"
+grep -q 'not supported in this build' "$T/err" && compare_names="" || compare_names="face.off eight.hole.off decimated-knight.off"
+for name in $compare_names; do
     "$OSDM" compare "$MESHES/$name" --json --samples 2000 --rate 2 --no-bench >"$T/cmp" 2>"$T/err" ||
         fail "compare $name: $(cat "$T/err")"
     h=$(num hausdorff_spline_loop "$T/cmp")
