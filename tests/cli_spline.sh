@@ -118,11 +118,19 @@ set -- $w
 [ "$4" -eq 0 ] && [ "$3" -eq 256 ] || fail "tessellate PLY: $w"
 # genus 2: every face evaluable (singular disks filled): the tessellation is watertight, chi = -2
 if [ -f "$MESHES/eight.off" ]; then
-    expect 0 "$OSDM" info "$MESHES/eight.off" --json
+    # unrefined: the two cones' stars and their rings of faces, 48 fill patches
+    expect 0 "$OSDM" info "$MESHES/eight.off" --json --refine-singular 0
     tr -d ' \t\n' <"$T/out" >"$T/info"
     grep -q '"fill_patches":48' "$T/info" || fail "info eight.off: fill patches: $(cat "$T/info")"
     a=$(sed -n 's/.*"singular_area_fraction":\([0-9.e-]*\).*/\1/p' "$T/info")
     awk -v a="$a" 'BEGIN { exit !(a > 0 && a < 0.025) }' || fail "info eight.off: singular_area_fraction $a"
+    # the default refines the cones' stars twice: the fills lie in fewer input faces, under 1 % of the area
+    expect 0 "$OSDM" info "$MESHES/eight.off" --json
+    tr -d ' \t\n' <"$T/out" >"$T/info"
+    f=$(sed -n 's/.*"fill_patches":\([0-9]*\).*/\1/p' "$T/info")
+    [ "$f" -gt 0 ] && [ "$f" -lt 48 ] || fail "info eight.off (refined): $f fill patches"
+    a=$(sed -n 's/.*"singular_area_fraction":\([0-9.e-]*\).*/\1/p' "$T/info")
+    awk -v a="$a" 'BEGIN { exit !(a > 0 && a < 0.01) }' || fail "info eight.off (refined): singular_area_fraction $a"
     expect 0 "$OSDM" tessellate "$MESHES/eight.off" --rate 2 -o "$T/e.ply"
     w=$(watertight "$T/e.ply") || fail "tessellate eight.off not watertight: $w"
     set -- $w

@@ -77,6 +77,7 @@ static inline int st_build_atlas(st_spline *c, osdm_mesh *m, int degree, int cha
     o.degree = degree;
     o.chart_faces = chart_faces;
     o.atlas = atlas;
+    o.singular_refinement = 0; /* internals by input face ids: the unrefined domain (test_spline_refined: the default) */
     osdm_error err = {OSDM_OK, ""};
     if (osdm_spline_create(m, &o, &c->s, &err)) {
         fprintf(stderr, "spline: %s\n", err.message);

@@ -149,6 +149,7 @@ static void test_compact(void **state)
     osdm_spline_options o;
     osdm_spline_options_default(&o);
     o.compact = 1;
+    o.singular_refinement = 0; /* as st_build */
     osdm_spline *k = NULL;
     osdm_error err;
     assert_int_equal(osdm_spline_create(m, &o, &k, &err), OSDM_OK);

@@ -55,7 +55,10 @@ static int make_case(saved_case *c, const char *name)
     memset(c, 0, sizeof *c);
     osdm_error err = {OSDM_OK, ""};
     if (!(c->m = load_off(name))) return -1;
-    if (osdm_spline_create(c->m, NULL, &c->s, &err) || osdm_spline_save(c->s, &c->buf, &c->size, &err)) {
+    osdm_spline_options o; /* the unrefined domain: the checks below read fill patches by face id */
+    osdm_spline_options_default(&o);
+    o.singular_refinement = 0;
+    if (osdm_spline_create(c->m, &o, &c->s, &err) || osdm_spline_save(c->s, &c->buf, &c->size, &err)) {
         fprintf(stderr, "%s: %s\n", name, err.message);
         return -1;
     }

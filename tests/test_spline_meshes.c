@@ -32,6 +32,7 @@ static void check_net(osdm_mesh *m, const char *name, int n)
     osdm_spline_options_default(&o);
     o.degree = n;
     o.atlas = OSDM_ATLAS_HOLOMORPHIC; /* the count formula below is over the form's components */
+    o.singular_refinement = 0;        /* and over the input's vertices, edges and faces */
     osdm_spline *s;
     osdm_error err;
     if (osdm_spline_create(m, &o, &s, &err)) fail_msg("%s: %s", name, err.message);

@@ -44,6 +44,7 @@ static const char usage_text[] =
     "                            uniform one (2g numbers per component; see info's conformal.coefficients)\n"
     "  --refine-singular N       split the star of each zero of the holomorphic form 1-to-4, N times\n"
     "                            (the frames subdivided, the zeros kept): smaller singular disks\n"
+    "                            (default 2; 0 = the unrefined domain)\n"
     "  --compact                 no compiled evaluation cells: about half the memory per patch,\n"
     "                            evaluation 2-3x slower (for very large meshes)\n"
     "  --max-faces N             refuse a mesh file with more than N faces (default 100000000),\n"
@@ -68,6 +69,7 @@ void cli_options_init(cli_options *o)
     memset(o, 0, sizeof *o);
     o->degree = 3;
     o->atlas = "auto";
+    o->refine_singular = -1; /* the library's default */
 }
 
 int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options *o)
@@ -164,7 +166,7 @@ osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spli
     osdm_spline_options_default(&so);
     so.degree = o->degree;
     so.compact = o->compact;
-    so.singular_refinement = o->refine_singular;
+    if (o->refine_singular >= 0) so.singular_refinement = o->refine_singular;
     so.threads = o->threads;
     if (o->knot_fraction > 0) so.knot_fraction = o->knot_fraction;
     if (o->num_form_coefficients > 0) {

@@ -53,7 +53,8 @@ typedef struct osdm_spline_options {
                                      core/patch.h); 0 = default, 1 = one development per face */
     int singular_refinement;      /* holomorphic atlas: rounds of 1-to-4 refinement of the star of
                                      each singular point, the atlas's frames subdivided (the zeros
-                                     stay put): smaller singular disks; 0 = none. Ignored on meshes
+                                     stay put): smaller singular disks; 0 = none; default
+                                     OSDM_SPLINE_DEFAULT_SINGULAR_REFINEMENT. Ignored on meshes
                                      that also take the cone metric. */
     int compact;                  /* 1: no compiled evaluation cells (core/dms_cells.h): about half
                                      the memory per patch, evaluation 2-3x slower; same results
@@ -63,6 +64,7 @@ typedef struct osdm_spline_options {
 } osdm_spline_options;
 
 #define OSDM_SPLINE_CELLS_MAX_FACES 250000
+#define OSDM_SPLINE_DEFAULT_SINGULAR_REFINEMENT 2
 
 void osdm_spline_options_default(osdm_spline_options *opt);
 
