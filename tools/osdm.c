@@ -54,7 +54,7 @@ static const char usage_text[] =
     "bytes, not its name). Face ids are triangle ids after fan triangulation;\n"
     "(u, v) follow OpenSubdiv's triangle convention (corner 0 at (0,0), 1 at (1,0), 2 at (0,1)).\n"
     "Exit status: 0 success, 1 usage error, 2 invalid input, 3 numerical failure (or a face the\n"
-    "spline does not cover yet, next to a singular point).\n";
+    "spline does not cover, e.g. with --atlas holomorphic on a genus-0 component).\n";
 
 const char cli_common_help[] =
     "  --degree 2|3  --atlas auto|holomorphic|cone  --threads N  --knot-fraction F\n"

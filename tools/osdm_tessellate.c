@@ -10,7 +10,6 @@
 
 #include "mesh.h"
 #include "osdm_cli.h"
-#include "patch.h"
 
 static const char tessellate_help[] =
     "usage: osdm tessellate MESH --rate R -o OUT.obj|OUT.ply [spline options]\n"
@@ -95,11 +94,10 @@ int cmd_tessellate(int argc, char **argv)
     }
     const int nf = m->nf;
     for (int t = 0; t < nf; ++t)
-        if (!osdm_spline_face_evaluable(s, t)) {
-            fprintf(stderr,
-                    "osdm: error: face %d is not evaluable: %s; tessellation needs every face (singular regions "
-                    "are not filled yet)\n",
-                    t, osdm_patch_reason_text(osdm_spline_patch_table(s)->reason[t]));
+        if (!osdm_spline_face_evaluable(s, t)) { /* the library's one line names the face and why */
+            double w[1];
+            osdm_spline_evaluate_basis(s, t, 1.0 / 3, 1.0 / 3, w, NULL, NULL, NULL, NULL, NULL, NULL, &err);
+            fprintf(stderr, "osdm: error: %s; tessellation needs every face\n", err.message);
             rc = EXIT_NUMERICAL;
             goto done;
         }
