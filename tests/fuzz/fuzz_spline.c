@@ -79,7 +79,9 @@ static void check_structure(const osdm_spline *s, const osdm_mesh *m, const osdm
         }
         FUZZ_CHECKF(fabs(sum - 1) <= 1e-9 * (1 + abs), "stencil of control point %d sums to %.17g", i, sum);
     }
-    /* Singular points: zeros of the holomorphic form, 2g - 2 with multiplicity per closed component. */
+    /* Singular points: zeros of the holomorphic form or cones, 2g - 2 with multiplicity per closed
+     * component of genus g >= 1; a closed genus-0 component's pole (order -2, cone angle -2 pi), or
+     * nothing if it is not covered. */
     int *order = calloc((size_t)m->ncomp, sizeof *order);
     FUZZ_CHECK(order);
     const int ns = osdm_spline_num_singular_points(s);
@@ -87,13 +89,21 @@ static void check_structure(const osdm_spline *s, const osdm_mesh *m, const osdm
         osdm_spline_singular_point sp = osdm_spline_singular_point_at(s, i);
         FUZZ_CHECK(sp.vertex >= 0 && sp.vertex < m->nv && sp.component >= 0 && sp.component < m->ncomp);
         FUZZ_CHECK(m->vert_comp[sp.vertex] == sp.component);
-        FUZZ_CHECKF(sp.order >= 1, "singular point at vertex %d of order %d", sp.vertex, sp.order);
+        const osdm_component_info *ci = &m->comp[sp.component];
+        const int pole = sp.order == -2 && ci->genus == 0 && ci->boundary_loops == 0 &&
+                         fabs(sp.cone_angle + 2 * 3.14159265358979323846) < 1e-12;
+        FUZZ_CHECKF(sp.order >= 1 || pole, "singular point at vertex %d of order %d", sp.vertex, sp.order);
         order[sp.component] += sp.order;
     }
-    for (int c = 0; c < m->ncomp; ++c)
+    for (int c = 0; c < m->ncomp; ++c) {
         if (m->comp[c].boundary_loops == 0 && m->comp[c].genus >= 1)
             FUZZ_CHECKF(order[c] == 2 * m->comp[c].genus - 2, "component %d of genus %d: singular orders sum to %d",
                         c, m->comp[c].genus, order[c]);
+        if (m->comp[c].boundary_loops == 0 && m->comp[c].genus == 0)
+            FUZZ_CHECKF(order[c] == -2 || order[c] == 0, "genus-0 component %d: singular orders sum to %d", c,
+                        order[c]);
+        if (m->comp[c].boundary_loops > 0) FUZZ_CHECKF(order[c] == 0, "open component %d: orders sum to %d", c, order[c]);
+    }
     free(order);
     osdm_spline_info info;
     osdm_spline_get_info(s, &info);
