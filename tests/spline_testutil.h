@@ -68,18 +68,14 @@ typedef struct st_spline {
     double diag;  /* bounding-box diagonal of the base mesh */
 } st_spline;
 
-static inline int st_build_atlas(st_spline *c, osdm_mesh *m, int degree, int chart_faces, osdm_atlas_kind atlas)
+/* The spline of m with options o, its patch workspace, control points of the mesh's positions
+ * and bounding-box diagonal. */
+static inline int st_build_opts(st_spline *c, osdm_mesh *m, const osdm_spline_options *o)
 {
     memset(c, 0, sizeof *c);
     c->m = m;
-    osdm_spline_options o;
-    osdm_spline_options_default(&o);
-    o.degree = degree;
-    o.chart_faces = chart_faces;
-    o.atlas = atlas;
-    o.singular_refinement = 0; /* internals by input face ids: the unrefined domain (test_spline_refined: the default) */
     osdm_error err = {OSDM_OK, ""};
-    if (osdm_spline_create(m, &o, &c->s, &err)) {
+    if (osdm_spline_create(m, o, &c->s, &err)) {
         fprintf(stderr, "spline: %s\n", err.message);
         return -1;
     }
@@ -97,6 +93,17 @@ static inline int st_build_atlas(st_spline *c, osdm_mesh *m, int degree, int cha
         }
     c->diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
     return 0;
+}
+
+static inline int st_build_atlas(st_spline *c, osdm_mesh *m, int degree, int chart_faces, osdm_atlas_kind atlas)
+{
+    osdm_spline_options o;
+    osdm_spline_options_default(&o);
+    o.degree = degree;
+    o.chart_faces = chart_faces;
+    o.atlas = atlas;
+    o.singular_refinement = 0; /* internals by input face ids: the unrefined domain (test_spline_refined: the default) */
+    return st_build_opts(c, m, &o);
 }
 
 static inline int st_build(st_spline *c, osdm_mesh *m, int degree, int chart_faces)

@@ -237,14 +237,8 @@ static void test_torus_cone_atlas(void **state)
     (void)state;
     osdm_mesh *m = st_load_shared("torus.off");
     assert_non_null(m);
-    osdm_spline_options o;
-    osdm_spline_options_default(&o);
-    o.atlas = OSDM_ATLAS_CONE;
-    osdm_error err;
     st_spline c;
-    memset(&c, 0, sizeof c);
-    c.m = m;
-    assert_int_equal(osdm_spline_create(m, &o, &c.s, &err), OSDM_OK);
+    assert_int_equal(st_build_atlas(&c, m, 3, 0, OSDM_ATLAS_CONE), 0);
     osdm_spline_info in;
     osdm_spline_get_info(c.s, &in);
     assert_int_equal(in.cone_components, 1);
@@ -252,14 +246,13 @@ static void test_torus_cone_atlas(void **state)
     assert_int_equal(in.phantom_faces, 0);
     assert_int_equal(in.patches, m->nf);
     assert_int_equal(osdm_spline_num_singular_points(c.s), 0);
-    c.pt = osdm_spline_patch_table(c.s);
     int checked;
     double pu = partition_of_unity(&c, 0, m->nf, 4, &checked);
     print_message("torus.off through the flat metric: partition of unity %.2e, residual %.2e\n", pu,
                   in.cone_metric_residual);
     assert_true(pu <= 1e-12);
     assert_true(in.cone_metric_residual <= 1e-10);
-    osdm_spline_destroy(c.s);
+    st_free(&c);
     osdm_mesh_destroy(m);
 }
 

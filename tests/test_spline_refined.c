@@ -31,23 +31,10 @@ static void check_refined(const char *name)
         st_free(&c0);
     }
     st_spline c;
-    memset(&c, 0, sizeof c);
-    c.m = m;
     osdm_spline_options o;
     osdm_spline_options_default(&o);
     o.singular_refinement = 2;
-    assert_int_equal(osdm_spline_create(m, &o, &c.s, &err), OSDM_OK);
-    c.pt = osdm_spline_patch_table(c.s);
-    const int ncp = osdm_spline_num_control_points(c.s);
-    c.ctrl = malloc(sizeof(double) * 3 * (size_t)ncp);
-    assert_int_equal(osdm_spline_control_values(c.s, osdm_mesh_positions(m), 3, c.ctrl, &err), OSDM_OK);
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (int v = 0; v < m->nv; ++v)
-        for (int k = 0; k < 3; ++k) {
-            lo[k] = fmin(lo[k], m->pos[3 * v + k]);
-            hi[k] = fmax(hi[k], m->pos[3 * v + k]);
-        }
-    c.diag = sqrt(pow(hi[0] - lo[0], 2) + pow(hi[1] - lo[1], 2) + pow(hi[2] - lo[2], 2));
+    assert_int_equal(st_build_opts(&c, m, &o), 0);
     /* the orders still sum to 2g - 2 and the singular points are input vertices */
     int sum = 0;
     for (int i = 0; i < osdm_spline_num_singular_points(c.s); ++i) {
@@ -71,8 +58,7 @@ static void check_refined(const char *name)
     assert_true(F.d2worst <= 1e-5);
     assert_true(F.dp <= 1e-9);
     assert_true(F.dn <= 1e-6);
-    free(c.ctrl);
-    osdm_spline_destroy(c.s);
+    st_free(&c);
     osdm_mesh_destroy(m);
 }
 
