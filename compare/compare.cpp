@@ -34,6 +34,7 @@ osdm_status checkOptions(const osdm_compare_options &o, osdm_error *err)
     if (o.edge_points < 1 || o.edge_points > 100) return bad("compare: edge points must be in 1..100");
     if (o.bench_points < 1 || o.bench_points > 100000000) return bad("compare: bench points must be in 1..1e8");
     if (o.bench_repeats < 1 || o.bench_repeats > 99) return bad("compare: bench repeats must be in 1..99");
+    if (o.atlas_pair != 0 && o.atlas_pair != 1) return bad("compare: atlas_pair must be 0 or 1");
     if (o.render_width < 8 || o.render_height < 8 || o.render_width > 8192 || o.render_height > 8192)
         return bad("compare: render size must be in 8..8192");
     return OSDM_OK;
@@ -339,8 +340,11 @@ osdm_status osdm_compare_run(const osdm_mesh *mesh, const osdm_compare_options *
             }
         }
 
+        if (opt.atlas_pair) buildAtlasPair(p, r->splineError, prog);
+
         if (opt.distances) measureDistances(p, prog);
         if (opt.smoothness) measureSmoothnessAll(p, prog);
+        if (p.pair) measureAtlasPair(p, prog);
         if (opt.bench) {
             prog.stage("timing evaluation");
             BenchPoints pts = benchPoints(p.topo, &p.mask, opt.bench_points, opt.seed + 1000);
@@ -348,6 +352,10 @@ osdm_status osdm_compare_run(const osdm_mesh *mesh, const osdm_compare_options *
             p.haveBench = true;
         }
         fillResult(p, *r);
+        if (p.pair) {
+            fillAtlasPairResult(p, *r);
+            r->atlasPairError = p.pair->error;
+        }
         if (opt.report_dir) {
             prog.stage("writing the report");
             std::string w;

@@ -12,6 +12,13 @@
  * figures are still produced, the spline's are null, and
  * osdm_compare_result_spline_error says why. Optionally writes an HTML report.
  *
+ * With atlas_pair = 1 (`osdm compare --cone-vs-holomorphic`, closed meshes of genus
+ * >= 1) the spline is also built on both atlases, the holomorphic one (the 1-form's
+ * zeros) and the flat cone metric (one cone of angle 2 pi (2g - 1)), and the two are
+ * measured against each other (atlas_pair_ keys, a report section); when either
+ * cannot be built its figures are null and osdm_compare_result_atlas_pair_error
+ * says why.
+ *
  * Thread counts: 0 means all hardware threads. Progress goes to stderr when asked
  * (progress = 1) or, with progress = -1, when stderr is a terminal.
  */
@@ -45,6 +52,7 @@ typedef struct osdm_compare_options {
     const char *mesh_name;    /* shown in the report and JSON */
     int render_width, render_height; /* report images (default 640 x 480) */
     int progress;             /* -1 auto, 0 off, 1 on */
+    int atlas_pair;           /* 1: also compare the holomorphic-atlas and cone-atlas splines (default 0) */
 } osdm_compare_options;
 
 void osdm_compare_options_default(osdm_compare_options *opt);
@@ -63,6 +71,9 @@ const char *osdm_compare_result_json(const osdm_compare_result *r);
 double osdm_compare_result_value(const osdm_compare_result *r, const char *key);
 /* OSDM_OK when the spline was measured; otherwise its status, with err filled. */
 osdm_status osdm_compare_result_spline_error(const osdm_compare_result *r, osdm_error *err);
+/* OSDM_OK when the atlas pair was not asked for or both of its splines were built;
+ * otherwise the first failure's status, with err filled ("cone atlas: ..."). */
+osdm_status osdm_compare_result_atlas_pair_error(const osdm_compare_result *r, osdm_error *err);
 /* A short human-readable table (what `osdm demo` prints). */
 void osdm_compare_result_print_table(const osdm_compare_result *r, FILE *f);
 /* Non-fatal problems (e.g. a report image that could not be written), one per line; "" when none. */

@@ -242,6 +242,7 @@ bool writeComparisonReport(Pipeline &p, const osdm_compare_result &r, std::strin
              "Median of " + std::to_string(p.bench.repeats) + " alternating repetitions over the same " +
                  std::to_string(p.bench.points) + " (face, u, v) points"});
     }
+    if (p.pair) addAtlasPairSection(p, r, cam, fr, rep, warnings);
     for (const auto &it : r.items)
         rep.extra.push_back({it.key, it.isString ? it.str : r.text(it.key)});
     std::string e;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "atlasPair.h"
 #include "bench.h"
 #include "compare.h"
 #include "distance.h"
@@ -47,6 +48,8 @@ struct Pipeline {
 
     bool haveBench = false;
     BenchResult bench; // surfaces {loop, spline}
+
+    std::unique_ptr<AtlasPair> pair; // opt.atlas_pair: the spline on both atlases
 };
 
 // Writes one picture of a tessellation (shared by the report and `osdm render`);

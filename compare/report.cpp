@@ -21,12 +21,69 @@ bool makeDirectories(const std::string &dir, std::string *err)
     return true;
 }
 
+namespace {
+
+using Pairs = std::vector<std::pair<std::string, std::string>>;
+
+void writeNotes(std::ostringstream &o, const std::vector<std::string> &notes)
+{
+    if (notes.empty()) return;
+    o << "<ul class=\"note\">\n";
+    for (const std::string &n : notes) o << "<li>" << htmlEscape(n) << "</li>\n";
+    o << "</ul>\n";
+}
+
+void writeTable(std::ostringstream &o, const char *h, const char *heading, const std::vector<std::string> &columns,
+                const std::vector<std::vector<std::string>> &rows)
+{
+    if (rows.empty()) return;
+    o << "<" << h << ">" << heading << "</" << h << ">\n<table>\n<tr>";
+    for (const std::string &c : columns) o << "<th>" << htmlEscape(c) << "</th>";
+    o << "</tr>\n";
+    for (const auto &row : rows) {
+        o << "<tr>";
+        for (const std::string &c : row) o << "<td>" << htmlEscape(c) << "</td>";
+        o << "</tr>\n";
+    }
+    o << "</table>\n";
+}
+
+void writeImages(std::ostringstream &o, const char *h, const char *heading, const Pairs &images)
+{
+    if (images.empty()) return;
+    o << "<" << h << ">" << heading << "</" << h << ">\n<div>\n";
+    for (const auto &im : images)
+        o << "<figure><img src=\"" << htmlEscape(im.first) << "\" alt=\"" << htmlEscape(im.second)
+          << "\"><figcaption>" << htmlEscape(im.second) << "</figcaption></figure>\n";
+    o << "</div>\n";
+}
+
+void writePlots(std::ostringstream &o, const char *h, const char *heading, const Pairs &plots)
+{
+    if (plots.empty()) return;
+    o << "<" << h << ">" << heading << "</" << h << ">\n<div>\n";
+    for (const auto &p : plots)
+        o << "<figure>" << p.first << "<figcaption>" << htmlEscape(p.second) << "</figcaption></figure>\n";
+    o << "</div>\n";
+}
+
+bool imageInDir(const std::string &dir, const std::string &file)
+{
+    return file.find('/') == std::string::npos && std::filesystem::is_regular_file(dir + "/" + file);
+}
+
+} // namespace
+
 bool writeReport(const std::string &dir, const ReportData &r, std::string *err)
 {
     if (!makeDirectories(dir, err)) return false;
-    for (const auto &im : r.images) {
-        if (im.first.find('/') != std::string::npos || !std::filesystem::is_regular_file(dir + "/" + im.first)) {
-            if (err) *err = "report: image " + im.first + " is not a file in " + dir;
+    std::vector<std::string> files;
+    for (const auto &im : r.images) files.push_back(im.first);
+    for (const ReportSection &sec : r.sections)
+        for (const auto &im : sec.images) files.push_back(im.first);
+    for (const std::string &file : files) {
+        if (!imageInDir(dir, file)) {
+            if (err) *err = "report: image " + file + " is not a file in " + dir;
             return false;
         }
     }
@@ -45,34 +102,16 @@ bool writeReport(const std::string &dir, const ReportData &r, std::string *err)
         o << (i ? " &middot; " : "") << "<b>" << htmlEscape(r.header[i].first) << "</b> "
           << htmlEscape(r.header[i].second);
     o << "</p>\n";
-    if (!r.notes.empty()) {
-        o << "<ul class=\"note\">\n";
-        for (const std::string &n : r.notes) o << "<li>" << htmlEscape(n) << "</li>\n";
-        o << "</ul>\n";
-    }
-    if (!r.table.empty()) {
-        o << "<h2>Figures</h2>\n<table>\n<tr>";
-        for (const std::string &c : r.tableColumns) o << "<th>" << htmlEscape(c) << "</th>";
-        o << "</tr>\n";
-        for (const auto &row : r.table) {
-            o << "<tr>";
-            for (const std::string &c : row) o << "<td>" << htmlEscape(c) << "</td>";
-            o << "</tr>\n";
-        }
-        o << "</table>\n";
-    }
-    if (!r.images.empty()) {
-        o << "<h2>Renders</h2>\n<div>\n";
-        for (const auto &im : r.images)
-            o << "<figure><img src=\"" << htmlEscape(im.first) << "\" alt=\"" << htmlEscape(im.second)
-              << "\"><figcaption>" << htmlEscape(im.second) << "</figcaption></figure>\n";
-        o << "</div>\n";
-    }
-    if (!r.plots.empty()) {
-        o << "<h2>Plots</h2>\n<div>\n";
-        for (const auto &p : r.plots)
-            o << "<figure>" << p.first << "<figcaption>" << htmlEscape(p.second) << "</figcaption></figure>\n";
-        o << "</div>\n";
+    writeNotes(o, r.notes);
+    writeTable(o, "h2", "Figures", r.tableColumns, r.table);
+    writeImages(o, "h2", "Renders", r.images);
+    writePlots(o, "h2", "Plots", r.plots);
+    for (const ReportSection &sec : r.sections) {
+        o << "<h2>" << htmlEscape(sec.title) << "</h2>\n";
+        writeNotes(o, sec.notes);
+        writeTable(o, "h3", "Figures", sec.tableColumns, sec.table);
+        writeImages(o, "h3", "Renders", sec.images);
+        writePlots(o, "h3", "Plots", sec.plots);
     }
     if (!r.extra.empty()) {
         o << "<h2>All figures</h2>\n<table>\n<tr><th>key</th><th>value</th></tr>\n";

@@ -1,6 +1,7 @@
 // report.h: DIR/index.html of a comparison: the figures as a table, PNG renders
 // (files the caller wrote into DIR, referenced by bare file name), inline SVG
-// plots and notes. No scripts, styles inline, no external assets, so it opens
+// plots and notes, then further sections (a title each, with their own notes,
+// table, renders and plots). No scripts, styles inline, no external assets, so it opens
 // from disk. htmlReferences lists every src= / href= value of a page (the test
 // that the report references only files it wrote uses it).
 #ifndef OSDM_COMPARE_REPORT_H
@@ -12,6 +13,17 @@
 
 namespace osdm_cmp {
 
+// A part of the page under its own heading (e.g. the atlas pair of
+// `osdm compare --cone-vs-holomorphic`), written after the main plots.
+struct ReportSection {
+    std::string title;
+    std::vector<std::string> notes;
+    std::vector<std::string> tableColumns;
+    std::vector<std::vector<std::string>> table;
+    std::vector<std::pair<std::string, std::string>> images; // file name in DIR, caption
+    std::vector<std::pair<std::string, std::string>> plots;  // SVG text, caption
+};
+
 struct ReportData {
     std::string title;
     std::vector<std::pair<std::string, std::string>> header;        // short facts under the title
@@ -20,6 +32,7 @@ struct ReportData {
     std::vector<std::pair<std::string, std::string>> images;        // file name in DIR, caption
     std::vector<std::pair<std::string, std::string>> plots;         // SVG text, caption
     std::vector<std::string> notes;
+    std::vector<ReportSection> sections;
     std::vector<std::pair<std::string, std::string>> extra;         // key, value: every figure
 };
 

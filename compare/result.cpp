@@ -74,6 +74,13 @@ osdm_status osdm_compare_result_spline_error(const osdm_compare_result *r, osdm_
     return r->splineError.status;
 }
 
+osdm_status osdm_compare_result_atlas_pair_error(const osdm_compare_result *r, osdm_error *err)
+{
+    if (!r) return OSDM_ERR_INVALID_ARGUMENT;
+    if (err) *err = r->atlasPairError;
+    return r->atlasPairError.status;
+}
+
 const char *osdm_compare_result_warnings(const osdm_compare_result *r) { return r ? r->warnings.c_str() : ""; }
 
 void osdm_compare_result_print_table(const osdm_compare_result *r, FILE *f)
@@ -102,6 +109,25 @@ void osdm_compare_result_print_table(const osdm_compare_result *r, FILE *f)
     fprintf(f, "%-40s %14s\n", "RMS spline <-> Loop / diag", r->text("rms_spline_loop").c_str());
     fprintf(f, "%-40s %14s\n", "eval speed ratio spline / Loop", r->text("eval_speed_ratio").c_str());
     if (r->splineError.status != OSDM_OK) fprintf(f, "spline: unavailable: %s\n", r->splineError.message);
+    if (r->find("atlas_pair_status")) {
+        fprintf(f, "\n%-40s %14s %14s\n", "atlas pair (--cone-vs-holomorphic)", "holomorphic", "cone");
+        static const Row pair[] = {
+            {"singular points", "atlas_pair_singular_points_holomorphic", "atlas_pair_singular_points_cone"},
+            {"largest cone angle (rad)", "atlas_pair_cone_angle_max_holomorphic", "atlas_pair_cone_angle_max_cone"},
+            {"singular area fraction", "atlas_pair_singular_area_fraction_holomorphic",
+             "atlas_pair_singular_area_fraction_cone"},
+            {"max |H| near singular points x diag", "atlas_pair_abs_mean_curvature_max_near_singular_holomorphic",
+             "atlas_pair_abs_mean_curvature_max_near_singular_cone"},
+            {"95th percentile of |H| x diag", "atlas_pair_abs_mean_curvature_p95_sampled_holomorphic",
+             "atlas_pair_abs_mean_curvature_p95_sampled_cone"},
+            {"this -> the other, max / diag", "atlas_pair_holomorphic_to_cone_max", "atlas_pair_cone_to_holomorphic_max"},
+        };
+        for (const Row &row : pair)
+            fprintf(f, "%-40s %14s %14s\n", row.label, r->text(row.spline).c_str(), r->text(row.loop).c_str());
+        fprintf(f, "%-40s %14s\n", "Hausdorff holomorphic <-> cone / diag", r->text("atlas_pair_hausdorff").c_str());
+        fprintf(f, "%-40s %14s\n", "RMS holomorphic <-> cone / diag", r->text("atlas_pair_rms").c_str());
+        if (r->atlasPairError.status != OSDM_OK) fprintf(f, "atlas pair: unavailable: %s\n", r->atlasPairError.message);
+    }
 }
 
 } // extern "C"

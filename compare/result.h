@@ -20,6 +20,7 @@ struct osdm_compare_result {
     std::string json;
     std::string warnings;
     osdm_error splineError = {OSDM_OK, ""};
+    osdm_error atlasPairError = {OSDM_OK, ""}; // compare --cone-vs-holomorphic
 
     void num(const std::string &k, double v)
     {

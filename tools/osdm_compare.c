@@ -15,6 +15,7 @@ static const char compare_help[] =
     "usage: osdm compare MESH [--json] [--report DIR] [--rate R] [--samples N] [--isolation L]\n"
     "                         [--degree 2|3] [--atlas auto|holomorphic|cone] [--threads N] [--seed S]\n"
     "                         [--edge-points N] [--points N] [--repeats N] [--no-bench]\n"
+    "                         [--cone-vs-holomorphic]\n"
     "       osdm compare --markdown MESH... [options]   one table row per mesh (README's figures)\n"
     "  the manifold spline against OpenSubdiv's Loop limit surface on the same control mesh:\n"
     "  Hausdorff / RMS distances (Embree, / bounding-box diagonal), normal and curvature jumps\n"
@@ -23,7 +24,14 @@ static const char compare_help[] =
     "  --samples N     area-uniform samples per direction (default 60000)\n"
     "  --isolation L   Loop adaptive isolation level (default 3)\n"
     "  --points N      throughput point set (default 100000); --repeats N (default 5)\n"
-    "  --report DIR    also write DIR/index.html with renders and plots\n";
+    "  --report DIR    also write DIR/index.html with renders and plots\n"
+    "  --cone-vs-holomorphic  (closed, genus >= 1) also build the spline on both atlases, the\n"
+    "                  holomorphic 1-form's and the flat cone metric's (one cone of 2 pi (2g-1)),\n"
+    "                  and compare them: distances both ways, singular points and cone angles,\n"
+    "                  singular area, |H| near the singular points vs its 95th percentile\n"
+    "                  (atlas_pair_* keys, a report section; with --markdown, one row per mesh).\n"
+    "                  When one cannot be built its figures are null, atlas_pair_error says\n"
+    "                  why and the exit status is that failure's (3: numerical).\n";
 
 static const char bench_help[] =
     "usage: osdm bench MESH [--json] [--rate R] [--points N] [--repeats N] [--isolation L]\n"
@@ -132,6 +140,8 @@ static int parse_args(const char *cmd, const char *help, int argc, char **argv, 
             ++i;
         } else if (!strcmp(s, "--markdown") && allow_report) {
             a->markdown = 1;
+        } else if (!strcmp(s, "--cone-vs-holomorphic") && allow_report) {
+            o->atlas_pair = 1;
         } else if (s[0] == '-' && s[1]) {
             return cli_usage_error("%s: unknown option '%s'", cmd, s);
         } else if (!a->path) {
@@ -167,6 +177,10 @@ static int run_and_print(const char *path, const osdm_compare_options *o, int js
     int rc = 0;
     osdm_error se;
     if (osdm_compare_result_spline_error(r, &se) != OSDM_OK) rc = cli_fail(&se);
+    if (osdm_compare_result_atlas_pair_error(r, &se) != OSDM_OK) {
+        int rp = cli_fail(&se);
+        if (!rc) rc = rp;
+    }
     osdm_compare_result_destroy(r);
     osdm_mesh_destroy(m);
     return rc;
@@ -184,15 +198,45 @@ static void md_num(const osdm_compare_result *r, const char *key, const char *fm
     }
 }
 
+/* A row of `compare --markdown --cone-vs-holomorphic`. */
+static void md_pair_row(const osdm_compare_result *r)
+{
+    md_num(r, "genus", "%.0f");
+    md_num(r, "atlas_pair_singular_points_holomorphic", "%.0f");
+    md_num(r, "atlas_pair_singular_points_cone", "%.0f");
+    double a = osdm_compare_result_value(r, "atlas_pair_cone_angle_max_cone");
+    if (isfinite(a)) printf(" %.6g pi |", a / 3.14159265358979323846);
+    else printf(" n/a |");
+    md_num(r, "atlas_pair_hausdorff", "%.2e");
+    md_num(r, "atlas_pair_rms", "%.2e");
+    md_num(r, "atlas_pair_singular_area_fraction_holomorphic", "%.2e");
+    md_num(r, "atlas_pair_singular_area_fraction_cone", "%.2e");
+    md_num(r, "atlas_pair_abs_mean_curvature_max_near_singular_holomorphic", "%.3g");
+    md_num(r, "atlas_pair_abs_mean_curvature_max_near_singular_cone", "%.3g");
+    md_num(r, "atlas_pair_abs_mean_curvature_p95_sampled_holomorphic", "%.3g");
+    md_num(r, "atlas_pair_abs_mean_curvature_p95_sampled_cone", "%.3g");
+    md_num(r, "atlas_pair_construction_seconds_holomorphic", "%.2f");
+    md_num(r, "atlas_pair_construction_seconds_cone", "%.2f");
+}
+
 /* `osdm compare --markdown MESH...`: the README's figures table, one row per mesh. */
 static int run_markdown(const run_args *a, osdm_compare_options *o)
 {
     int rc = 0;
     if (o->report_dir) return cli_usage_error("compare: --report takes one mesh, not --markdown");
+    if (o->atlas_pair) {
+        printf("| mesh | genus | singular points holomorphic | singular points cone | cone angle |"
+               " Hausdorff holomorphic-cone | RMS holomorphic-cone | singular area holomorphic |"
+               " singular area cone | max abs(H) near singular, holomorphic | max abs(H) near singular, cone |"
+               " p95 abs(H) holomorphic | p95 abs(H) cone | construction holomorphic (s) |"
+               " construction cone (s) |\n");
+        printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    } else {
     printf("| mesh | genus | extraordinary vertices | singular points | Hausdorff spline-Loop | RMS spline-Loop |"
            " Hausdorff spline-control | Hausdorff Loop-control | normal jump spline | normal jump Loop |"
            " construction spline (s) | construction Loop (s) | eval speed ratio |\n");
     printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    }
     for (int i = -1; i < a->nextra; ++i) {
         const char *path = i < 0 ? a->path : a->extra[i];
         osdm_error err = {OSDM_OK, ""};
@@ -209,6 +253,19 @@ static int run_markdown(const run_args *a, osdm_compare_options *o)
             continue;
         }
         printf("| %s |", base_name(path));
+        if (o->atlas_pair) {
+            md_pair_row(r);
+            printf("\n");
+            fflush(stdout);
+            osdm_error pe;
+            if (osdm_compare_result_atlas_pair_error(r, &pe) != OSDM_OK) {
+                fprintf(stderr, "osdm: %s: %s\n", base_name(path), pe.message);
+                if (!rc) rc = osdm_status_class(pe.status) ? osdm_status_class(pe.status) : EXIT_INPUT;
+            }
+            osdm_compare_result_destroy(r);
+            osdm_mesh_destroy(m);
+            continue;
+        }
         md_num(r, "genus", "%.0f");
         md_num(r, "extraordinary_vertices", "%.0f");
         md_num(r, "non_c2_points_spline", "%.0f");
