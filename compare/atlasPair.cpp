@@ -98,7 +98,7 @@ void buildAtlasPair(Pipeline &p, const osdm_error &splineError, Progress &prog)
         snprintf(m, sizeof m,
                  "atlas pair: needs a closed mesh of genus >= 1 (this one: genus %d, %d boundary loop%s)", tot.genus,
                  tot.boundary_loops, tot.boundary_loops == 1 ? "" : "s");
-        setError(ap.error, OSDM_ERR_INVALID_ARGUMENT, m);
+        setError(ap.error, OSDM_ERR_TOPOLOGY, m);
         for (AtlasSide &s : ap.side) s.error = ap.error;
         return;
     }
