@@ -198,6 +198,22 @@ static void md_num(const osdm_compare_result *r, const char *key, const char *fm
     }
 }
 
+/* Two figures in one cell: " a / b |". */
+static void md_two(const osdm_compare_result *r, const char *k1, const char *k2, const char *fmt)
+{
+    double v[2] = {osdm_compare_result_value(r, k1), osdm_compare_result_value(r, k2)};
+    if (!isfinite(v[0]) && !isfinite(v[1])) {
+        printf(" n/a |");
+        return;
+    }
+    for (int i = 0; i < 2; ++i) {
+        printf(i ? " / " : " ");
+        if (isfinite(v[i])) printf(fmt, v[i]);
+        else printf("n/a");
+    }
+    printf(" |");
+}
+
 /* A row of `compare --markdown --cone-vs-holomorphic`. */
 static void md_pair_row(const osdm_compare_result *r)
 {
@@ -211,8 +227,10 @@ static void md_pair_row(const osdm_compare_result *r)
     md_num(r, "atlas_pair_rms", "%.2e");
     md_num(r, "atlas_pair_singular_area_fraction_holomorphic", "%.2e");
     md_num(r, "atlas_pair_singular_area_fraction_cone", "%.2e");
-    md_num(r, "atlas_pair_abs_mean_curvature_max_near_singular_holomorphic", "%.3g");
-    md_num(r, "atlas_pair_abs_mean_curvature_max_near_singular_cone", "%.3g");
+    md_two(r, "atlas_pair_abs_mean_curvature_max_near_singular_holomorphic",
+           "atlas_pair_abs_mean_curvature_mean_near_singular_holomorphic", "%.3g");
+    md_two(r, "atlas_pair_abs_mean_curvature_max_near_singular_cone",
+           "atlas_pair_abs_mean_curvature_mean_near_singular_cone", "%.3g");
     md_num(r, "atlas_pair_abs_mean_curvature_p95_sampled_holomorphic", "%.3g");
     md_num(r, "atlas_pair_abs_mean_curvature_p95_sampled_cone", "%.3g");
     md_num(r, "atlas_pair_construction_seconds_holomorphic", "%.2f");
@@ -227,7 +245,7 @@ static int run_markdown(const run_args *a, osdm_compare_options *o)
     if (o->atlas_pair) {
         printf("| mesh | genus | singular points holomorphic | singular points cone | cone angle |"
                " Hausdorff holomorphic-cone | RMS holomorphic-cone | singular area holomorphic |"
-               " singular area cone | max abs(H) near singular, holomorphic | max abs(H) near singular, cone |"
+               " singular area cone | abs(H) near singular max / mean, holomorphic | abs(H) near singular max / mean, cone |"
                " p95 abs(H) holomorphic | p95 abs(H) cone | construction holomorphic (s) |"
                " construction cone (s) |\n");
         printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
