@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
 
 #include "pipeline.h"
@@ -209,7 +208,8 @@ void fillAtlasPairResult(const Pipeline &p, osdm_compare_result &r)
     };
     oneSided("atlas_pair_holomorphic_to_cone", ap.dist.ab);
     oneSided("atlas_pair_cone_to_holomorphic", ap.dist.ba);
-    r.num("atlas_pair_ray_hausdorff", d && (ap.dist.ab.rayHits || ap.dist.ba.rayHits) ? ap.dist.rayHausdorff() / D : nan);
+    const bool rays = d && (ap.dist.ab.rayHits || ap.dist.ba.rayHits);
+    r.num("atlas_pair_ray_hausdorff", rays ? ap.dist.rayHausdorff() / D : nan);
     r.integer("atlas_pair_evaluable_faces", d ? (double)std::count(ap.mask.begin(), ap.mask.end(), 1) : nan);
     for (const AtlasSide &s : ap.side) {
         const std::string x = std::string("_") + s.name;

@@ -120,13 +120,15 @@ void osdm_compare_result_print_table(const osdm_compare_result *r, FILE *f)
              "atlas_pair_abs_mean_curvature_max_near_singular_cone"},
             {"95th percentile of |H| x diag", "atlas_pair_abs_mean_curvature_p95_sampled_holomorphic",
              "atlas_pair_abs_mean_curvature_p95_sampled_cone"},
-            {"this -> the other, max / diag", "atlas_pair_holomorphic_to_cone_max", "atlas_pair_cone_to_holomorphic_max"},
+            {"this -> the other, max / diag", "atlas_pair_holomorphic_to_cone_max",
+             "atlas_pair_cone_to_holomorphic_max"},
         };
         for (const Row &row : pair)
             fprintf(f, "%-40s %14s %14s\n", row.label, r->text(row.spline).c_str(), r->text(row.loop).c_str());
         fprintf(f, "%-40s %14s\n", "Hausdorff holomorphic <-> cone / diag", r->text("atlas_pair_hausdorff").c_str());
         fprintf(f, "%-40s %14s\n", "RMS holomorphic <-> cone / diag", r->text("atlas_pair_rms").c_str());
-        if (r->atlasPairError.status != OSDM_OK) fprintf(f, "atlas pair: unavailable: %s\n", r->atlasPairError.message);
+        if (r->atlasPairError.status != OSDM_OK)
+            fprintf(f, "atlas pair: unavailable: %s\n", r->atlasPairError.message);
     }
 }
 

@@ -3,8 +3,10 @@
 // src= / href= value is a bare file name that exists there, nothing external, no
 // url()), its images decode as PNGs of the requested size, the JSON carries every
 // key of DESIGN.md section 6, and the Loop figures are sane (extraordinary vertex
-// count, distances to the control mesh small but positive). Also the attribute
-// parser itself, and option validation.
+// count, distances to the control mesh small but positive). The run also compares
+// the holomorphic and the cone atlas (atlas_pair = 1): its section and renders are on
+// the page, its keys in the JSON. Also the attribute parser itself, and option
+// validation.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -68,6 +70,7 @@ void test_report(void **)
     o.report_dir = dir.c_str();
     o.mesh_name = "chain";
     o.progress = 0;
+    o.atlas_pair = 1;
     osdm_compare_result *r = nullptr;
     osdm_status st = osdm_compare_run(m, &o, &r, &err);
     if (st) print_error("compare: %s\n", err.message);
@@ -94,6 +97,19 @@ void test_report(void **)
     assert_true(osdm_compare_result_value(r, "eval_points_per_second_loop") > 1e4);
     assert_true(osdm_compare_result_value(r, "normal_jump_max_loop") < 1e-6); // Loop is G1 across base edges
     assert_true(std::isnan(osdm_compare_result_value(r, "no_such_key")));
+    // the atlas pair: both splines on this genus-2 mesh, a distance between them
+    assert_true(json.find("\"atlas_pair_status\": ") != std::string::npos);
+    osdm_error pe;
+    const bool pair = osdm_compare_result_atlas_pair_error(r, &pe) == OSDM_OK;
+    if (!pair) print_message("  (atlas pair unavailable: %s)\n", pe.message);
+    if (osdm_compare_spline_available()) {
+        assert_true(pair);
+        assert_true(osdm_compare_result_value(r, "atlas_pair_singular_points_cone") == 1);
+        double nz = osdm_compare_result_value(r, "atlas_pair_singular_points_holomorphic");
+        assert_true(nz == 1 || nz == 2); // zeros of total order 2: one double or two simple ones
+        double hp = osdm_compare_result_value(r, "atlas_pair_hausdorff");
+        assert_true(hp > 0 && hp < 0.1);
+    }
 
     // the page references only files of its own directory, all of which exist
     std::ifstream f(dir + "/index.html");
@@ -121,6 +137,11 @@ void test_report(void **)
         }
     }
     assert_true(images >= 4); // Loop, control, distance map, points (+ spline, checker)
+    if (pair) {
+        assert_true(html.find("Holomorphic atlas vs cone atlas") != std::string::npos);
+        for (const char *png : {"atlas_holomorphic.png", "atlas_cone.png", "atlas_distance.png"})
+            assert_true(std::filesystem::is_regular_file(dir + "/" + png));
+    }
     // every file in DIR is one the page uses
     for (const auto &ent : std::filesystem::directory_iterator(dir)) {
         std::string name = ent.path().filename().string();
@@ -148,6 +169,9 @@ void test_options(void **)
     assert_null(r);
     osdm_compare_options_default(&o);
     o.degree = 5;
+    assert_int_equal(osdm_compare_run(m, &o, &r, &err), OSDM_ERR_INVALID_ARGUMENT);
+    osdm_compare_options_default(&o);
+    o.atlas_pair = 2;
     assert_int_equal(osdm_compare_run(m, &o, &r, &err), OSDM_ERR_INVALID_ARGUMENT);
     assert_int_equal(osdm_compare_run(nullptr, &o, &r, &err), OSDM_ERR_INVALID_ARGUMENT);
     // timing only (what `osdm bench` runs): distances and jumps are null

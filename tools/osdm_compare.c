@@ -245,15 +245,16 @@ static int run_markdown(const run_args *a, osdm_compare_options *o)
     if (o->atlas_pair) {
         printf("| mesh | genus | singular points holomorphic | singular points cone | cone angle |"
                " Hausdorff holomorphic-cone | RMS holomorphic-cone | singular area holomorphic |"
-               " singular area cone | abs(H) near singular max / mean, holomorphic | abs(H) near singular max / mean, cone |"
+               " singular area cone | abs(H) near singular max / mean, holomorphic |"
+               " abs(H) near singular max / mean, cone |"
                " p95 abs(H) holomorphic | p95 abs(H) cone | construction holomorphic (s) |"
                " construction cone (s) |\n");
         printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     } else {
-    printf("| mesh | genus | extraordinary vertices | singular points | Hausdorff spline-Loop | RMS spline-Loop |"
-           " Hausdorff spline-control | Hausdorff Loop-control | normal jump spline | normal jump Loop |"
-           " construction spline (s) | construction Loop (s) | eval speed ratio |\n");
-    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        printf("| mesh | genus | extraordinary vertices | singular points | Hausdorff spline-Loop | RMS spline-Loop |"
+               " Hausdorff spline-control | Hausdorff Loop-control | normal jump spline | normal jump Loop |"
+               " construction spline (s) | construction Loop (s) | eval speed ratio |\n");
+        printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     }
     for (int i = -1; i < a->nextra; ++i) {
         const char *path = i < 0 ? a->path : a->extra[i];
