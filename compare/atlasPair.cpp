@@ -110,7 +110,7 @@ void buildAtlasPair(Pipeline &p, const osdm_error &splineError, Progress &prog)
         } else {
             prog.stage(std::string("building the spline (") + s.name + " atlas)");
             osdm_error e = {OSDM_OK, ""};
-            s.own = SplineSurface::create(p.topo, splineOptions(p.opt.degree, s.atlas, p.opt.threads), &e);
+            s.own = SplineSurface::create(p.topo, splineOptions(p.opt.degree, s.atlas, p.opt.threads, p.opt.control), &e);
             if (!s.own) {
                 if (e.status == OSDM_OK) e.status = OSDM_ERR_NUMERICAL;
                 s.error = e;

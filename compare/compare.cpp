@@ -160,6 +160,7 @@ void fillResult(const Pipeline &p, osdm_compare_result &r)
     r.integer("boundary_loops", tot.boundary_loops);
     r.integer("extraordinary_vertices", p.topo.numLoopExtraordinary());
     r.num("bounding_box_diagonal", D);
+    r.str("spline_control", p.opt.control == OSDM_CONTROL_FIT ? "fit" : "greville");
 
     // DESIGN section 6 keys first
     const bool dist = p.haveDistances;
@@ -281,6 +282,7 @@ void osdm_compare_options_default(osdm_compare_options *o)
     o->isolation = 3;
     o->degree = 3;
     o->atlas = 0;
+    o->control = 0;
     o->threads = 0;
     o->edge_points = 5;
     o->bench_points = 100000;
@@ -320,7 +322,7 @@ osdm_status osdm_compare_run(const osdm_mesh *mesh, const osdm_compare_options *
 
         prog.stage("building the spline");
         osdm_error serr = {OSDM_OK, ""};
-        p.spline = SplineSurface::create(p.topo, splineOptions(opt.degree, opt.atlas, opt.threads), &serr);
+        p.spline = SplineSurface::create(p.topo, splineOptions(opt.degree, opt.atlas, opt.threads, opt.control), &serr);
         if (!p.spline) {
             if (serr.status == OSDM_OK) serr.status = OSDM_ERR_NUMERICAL;
             r->splineError = serr;

@@ -14,13 +14,14 @@ namespace osdm_cmp {
 
 bool splineAvailable() { return true; }
 
-osdm_spline_options splineOptions(int degree, int atlas, int threads)
+osdm_spline_options splineOptions(int degree, int atlas, int threads, int control)
 {
     osdm_spline_options o;
     osdm_spline_options_default(&o);
     o.degree = degree;
     o.atlas = (osdm_atlas_kind)atlas;
     o.threads = threads;
+    o.control_points = (osdm_control_kind)control;
     return o;
 }
 
@@ -100,7 +101,7 @@ int SplineSurface::numControlPoints() const { return osdm_spline_num_control_poi
 
 bool splineAvailable() { return false; }
 
-osdm_spline_options splineOptions(int degree, int atlas, int threads)
+osdm_spline_options splineOptions(int degree, int atlas, int threads, int)
 {
     osdm_spline_options o = {};
     o.degree = degree;

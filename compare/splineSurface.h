@@ -18,8 +18,9 @@ namespace osdm_cmp {
 // True when this build links the spline implementation.
 bool splineAvailable();
 
-// osdm_spline_options with the given degree, atlas and thread count, the rest default.
-osdm_spline_options splineOptions(int degree, int atlas, int threads);
+// osdm_spline_options with the given degree, atlas, thread count and control point kind
+// (osdm_control_kind), the rest default.
+osdm_spline_options splineOptions(int degree, int atlas, int threads, int control = 0);
 
 class SplineSurface final : public Surface {
 public:

@@ -57,6 +57,23 @@ osdm_status osdm_controlnet_create(const osdm_mesh *m, const osdm_atlas *a, cons
                                    osdm_controlnet *out, osdm_error *err);
 void osdm_controlnet_free(osdm_controlnet *cn);
 
+/* Fitted control points (osdm_spline_options.control_points = OSDM_CONTROL_FIT, see
+ * controlnet_fit.c): each control point's stencil becomes the blossom, at its key's knots,
+ * of a moving-least-squares polynomial of degree min(n, 3) centred at its Greville site,
+ * fitted to the data vertices (is_data[v]: vertices whose data is their own) of its home
+ * face's neighbourhood developed into the home face's frame (grown ring by ring until it
+ * holds enough of them, kept to one sheet: no more than 2 pi around any vertex). Weights
+ * (1 - r)^4 (4 r + 1) over 1.5 times the distance to the 2K-th nearest sample (K terms);
+ * terms of degree >= 2 damped by 1e-3 of the normal matrix's mean diagonal, so affine data
+ * is fitted exactly: linear precision and constants (weights summing to 1) stay. Only home
+ * faces with fit_face[t] (NULL: all); a control point that gets no fit (too few samples, a
+ * neighbourhood that does not develop) takes its Greville site on the fitted positions of
+ * the vertices around it where they have one, else keeps its Greville row. *nfitted: the
+ * rows fitted. */
+osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                const unsigned char *is_data, const unsigned char *fit_face, osdm_controlnet *cn,
+                                int *nfitted, osdm_error *err);
+
 /* Control point of (face t, beta) (|beta| = n, beta over t's corners); -1 if t is not covered. */
 int osdm_controlnet_index(const osdm_controlnet *cn, const osdm_mesh *m, int t, const int beta[3]);
 

@@ -1,3 +1,4 @@
+#include <stdio.h>
 /* spline.c: osdm_spline: construction (homology, holomorphic form or flat cone
  * metric per component, atlas, phantom strip, knots, control net, patch table),
  * accessors, control values, basis weights of one point, singular points and
@@ -44,6 +45,8 @@ struct osdm_spline {
     int chart_faces, atlas_kind; /* as built (osdm_spline_used_options) */
     int degree;
     double knot_fraction;
+    int control_kind;       /* osdm_control_kind */
+    int control_fitted;     /* control points whose stencils were fitted (0 when loaded) */
     osdm_homology hb;
     osdm_holomorphic h;
     osdm_atlas at;
@@ -70,6 +73,39 @@ static double now_s(void)
     struct timespec ts;
     timespec_get(&ts, TIME_UTC);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int vertex_stencil(const osdm_spline *s, int v, int *idx, double *w, int cap);
+
+/* OSDM_CONTROL_FIT: the control net's stencils fitted (controlnet.h) on the components
+ * without singular points (zeros, cones, poles), from the domain vertices that carry data of
+ * their own (input vertices and their copies, not refinement midpoints or phantoms). */
+static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osdm_error *err)
+{
+    const osdm_mesh *dm = s->dm;
+    unsigned char *data = malloc((size_t)dm->nv + 1), *face = malloc((size_t)dm->nf + 1);
+    unsigned char *bad_in = calloc((size_t)mesh->ncomp + 1, 1), *bad_dom = calloc((size_t)dm->ncomp + 1, 1);
+    osdm_status st = OSDM_OK;
+    if (!data || !face || !bad_in || !bad_dom) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int v = 0; !st && v < dm->nv; ++v) {
+        int idx[2];
+        double w[2];
+        data[v] = vertex_stencil(s, v, idx, w, 2) == 1;
+    }
+    if (!st) {
+        for (int i = 0; i < s->h.nsing; ++i) bad_in[s->h.sing[i].component] = 1;
+        for (int i = 0; i < s->ncones; ++i) bad_in[s->cones[i].component] = 1;
+        for (int i = 0; i < s->npoles; ++i) bad_in[mesh->vert_comp[s->pole_vertex[i]]] = 1;
+        for (int f = 0; f < mesh->nf && f < dm->nf; ++f)
+            if (bad_in[mesh->tri_comp[f]]) bad_dom[dm->tri_comp[f]] = 1;
+        for (int f = 0; f < dm->nf; ++f) face[f] = !bad_dom[dm->tri_comp[f]];
+        st = osdm_controlnet_fit(dm, &s->at, &s->kn, data, face, &s->cn, &s->control_fitted, err);
+    }
+    free(data);
+    free(face);
+    free(bad_in);
+    free(bad_dom);
+    return st;
 }
 
 void osdm_spline_options_default(osdm_spline_options *opt)
@@ -155,6 +191,8 @@ static osdm_status finish_figures(osdm_spline *s, osdm_error *err)
     in->knot_min_margin = s->kn.min_margin;
     in->knot_violations = s->kn.violations;
     in->knot_fraction = s->knot_fraction;
+    in->control_kind = s->control_kind;
+    in->control_fitted = s->control_fitted;
     in->core_area_fraction = s->pt.area > 0 ? s->pt.core_area / s->pt.area : 0;
     in->charts = s->pt.ncharts;
     in->memory_bytes = (double)(s->pt.bytes + s->poles.bytes + osdm_controlnet_bytes(&s->cn, s->dm));
@@ -629,6 +667,8 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     if (o.atlas != OSDM_ATLAS_AUTO && o.atlas != OSDM_ATLAS_HOLOMORPHIC && o.atlas != OSDM_ATLAS_CONE)
         return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "spline: unknown atlas kind %d", (int)o.atlas);
     if (o.chart_faces < 0) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "spline: chart_faces %d < 0", o.chart_faces);
+    if (o.control_points != OSDM_CONTROL_GREVILLE && o.control_points != OSDM_CONTROL_FIT)
+        return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "spline: unknown control point kind %d", (int)o.control_points);
 
     osdm_spline *s = calloc(1, sizeof *s);
     if (!s) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
@@ -636,6 +676,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     s->m = mesh;
     s->degree = o.degree;
     s->knot_fraction = o.knot_fraction;
+    s->control_kind = (int)o.control_points;
     s->chart_faces = o.chart_faces > 0 ? o.chart_faces : OSDM_PATCH_DEFAULT_CHART_FACES;
     s->atlas_kind = (int)o.atlas;
     s->base = s->dm = mesh;
@@ -680,6 +721,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
         goto fail;
     double t4 = now_s();
     if ((st = osdm_controlnet_create(s->dm, &s->at, &s->kn, &s->cn, err))) goto fail;
+    if (s->control_kind == OSDM_CONTROL_FIT && (st = fit_control_points(s, mesh, err))) goto fail;
     if (s->dm->nv > mesh->nv && (st = compose_stencils(s, err))) goto fail;
     double t5 = now_s();
     osdm_patch_options po = {o.chart_faces, o.threads, o.compact != 0 || mesh->nf > OSDM_SPLINE_CELLS_MAX_FACES};
@@ -1027,6 +1069,7 @@ osdm_status osdm_spline_assemble(osdm_spline_parts *p, int threads, osdm_spline 
     }
     s->degree = p->degree;
     s->knot_fraction = p->knot_fraction;
+    s->control_kind = p->control_kind;
     s->chart_faces = p->chart_faces;
     s->atlas_kind = p->atlas_kind;
     s->h = p->h;
@@ -1132,5 +1175,6 @@ osdm_spline_options osdm_spline_used_options(const osdm_spline *s)
     o.atlas = (osdm_atlas_kind)s->atlas_kind;
     o.knot_fraction = s->knot_fraction;
     o.chart_faces = s->chart_faces;
+    o.control_points = (osdm_control_kind)s->control_kind;
     return o;
 }

@@ -154,7 +154,7 @@ osdm_status osdm_spline_save(const osdm_spline *s, void **buf, size_t *size, osd
     put_i32(&w, o.degree);
     put_i32(&w, (int)o.atlas);
     put_i32(&w, o.chart_faces);
-    put_i32(&w, 0);
+    put_i32(&w, (int)o.control_points);
     put_f64(&w, o.knot_fraction);
     section_end(&w, at);
 
@@ -488,17 +488,17 @@ static osdm_status read_opts(rbuf *r, osdm_spline_parts *o, osdm_error *err)
     rbuf b;
     osdm_status st = section(r, "OPTS", 24, &b, err);
     if (st) return st;
-    int res = 0;
     get_i32(&b, &o->degree);
     get_i32(&b, &o->atlas_kind);
     get_i32(&b, &o->chart_faces);
-    get_i32(&b, &res);
+    get_i32(&b, &o->control_kind);
     get(&b, &o->knot_fraction, 8);
     if (o->degree < 1 || o->degree > OSDM_DMS_MAX_DEGREE) return CORRUPT("degree %d", o->degree);
     if (o->atlas_kind != OSDM_ATLAS_AUTO && o->atlas_kind != OSDM_ATLAS_HOLOMORPHIC && o->atlas_kind != OSDM_ATLAS_CONE)
         return CORRUPT("atlas kind %d", o->atlas_kind);
     if (o->chart_faces < 1) return CORRUPT("chart faces %d", o->chart_faces);
-    if (res) return CORRUPT("OPTS reserved field not 0");
+    if (o->control_kind != OSDM_CONTROL_GREVILLE && o->control_kind != OSDM_CONTROL_FIT)
+        return CORRUPT("control point kind %d", o->control_kind);
     if (!(o->knot_fraction > 0 && o->knot_fraction < 0.5)) return CORRUPT("knot fraction %g", o->knot_fraction);
     return OSDM_OK;
 }

@@ -51,6 +51,7 @@ typedef struct osdm_spline_parts {
     int atlas_kind;         /* osdm_atlas_kind the spline was asked for */
     int chart_faces;        /* effective faces per chart (> 0) */
     double knot_fraction;
+    int control_kind;       /* osdm_control_kind */
     osdm_holomorphic h;
     osdm_atlas at;
     osdm_knots kn;

@@ -45,7 +45,7 @@ static void jitter_interior(test_mesh *t, const osdm_mesh *m, double amount, uin
     }
 }
 
-static void linear_precision(test_mesh t, double jitter, const char *name)
+static void linear_precision(test_mesh t, double jitter, const char *name, osdm_control_kind control)
 {
     osdm_error err;
     osdm_mesh *m0 = tm_build(&t, &err);
@@ -56,9 +56,15 @@ static void linear_precision(test_mesh t, double jitter, const char *name)
     osdm_mesh *m = tm_build(&t, &err);
     assert_non_null(m);
     st_spline c;
-    assert_int_equal(st_build(&c, m, 3, 0), 0);
+    osdm_spline_options o;
+    osdm_spline_options_default(&o);
+    o.singular_refinement = 0;
+    o.control_points = control;
+    assert_int_equal(st_build_opts(&c, m, &o), 0);
     osdm_spline_info in;
     osdm_spline_get_info(c.s, &in);
+    assert_int_equal(in.control_kind, (int)control);
+    if (control == OSDM_CONTROL_FIT) assert_true(in.control_fitted > 0);
     assert_int_equal(in.cone_components, 1);
     assert_int_equal(in.holomorphic_components, 0);
     assert_true(in.phantom_faces > 0);
@@ -96,9 +102,10 @@ static void linear_precision(test_mesh t, double jitter, const char *name)
             }
         }
     }
-    print_message("%s: %d faces (%d at the boundary), %d phantom faces: |P - barycentric point| <= %.2e, "
-                  "|D - edge vector| <= %.2e of the diagonal\n",
-                  name, m->nf, boundary_faces, in.phantom_faces, worst_p, worst_d);
+    print_message("%s (%s control points): %d faces (%d at the boundary), %d phantom faces: |P - barycentric "
+                  "point| <= %.2e, |D - edge vector| <= %.2e of the diagonal\n",
+                  name, control == OSDM_CONTROL_FIT ? "fitted" : "Greville", m->nf, boundary_faces, in.phantom_faces,
+                  worst_p, worst_d);
     assert_true(boundary_faces > 0);
     assert_true(worst_p <= 1e-9);
     assert_true(worst_d <= 1e-9);
@@ -110,15 +117,19 @@ static void linear_precision(test_mesh t, double jitter, const char *name)
 static void test_flat_disk_linear_precision(void **state)
 {
     (void)state;
-    linear_precision(tm_disk(5, 12), 0, "disk");
-    linear_precision(tm_disk(6, 10), 0.02, "jittered disk");
+    for (int k = OSDM_CONTROL_GREVILLE; k <= OSDM_CONTROL_FIT; ++k) {
+        linear_precision(tm_disk(5, 12), 0, "disk", (osdm_control_kind)k);
+        linear_precision(tm_disk(6, 10), 0.02, "jittered disk", (osdm_control_kind)k);
+    }
 }
 
 static void test_flat_grid_and_annulus_linear_precision(void **state)
 {
     (void)state;
-    linear_precision(tm_grid(6), 0.3, "grid (corners of pi/2)");
-    linear_precision(tm_annulus(4, 16), 0, "annulus (two boundary loops)");
+    for (int k = OSDM_CONTROL_GREVILLE; k <= OSDM_CONTROL_FIT; ++k) {
+        linear_precision(tm_grid(6), 0.3, "grid (corners of pi/2)", (osdm_control_kind)k);
+        linear_precision(tm_annulus(4, 16), 0, "annulus (two boundary loops)", (osdm_control_kind)k);
+    }
 }
 
 /* Partition of unity at random points of every evaluable face, weights of P summing to 1 and of

@@ -45,6 +45,10 @@ static const char usage_text[] =
     "  --refine-singular N       split the star of each zero of the holomorphic form 1-to-4, N times\n"
     "                            (the frames subdivided, the zeros kept): smaller singular disks\n"
     "                            (default 2; 0 = the unrefined domain)\n"
+    "  --control greville|fit    control points: the mesh at their Greville sites (default; hugs the\n"
+    "                            polyhedron, curvature spikes along its edges) or a moving-least-squares\n"
+    "                            fit through the nearby vertices (a fair surface; components with\n"
+    "                            singular points keep greville)\n"
     "  --compact                 no compiled evaluation cells: about half the memory per patch,\n"
     "                            evaluation 2-3x slower (for very large meshes)\n"
     "  --max-faces N             refuse a mesh file with more than N faces (default 100000000),\n"
@@ -58,7 +62,8 @@ static const char usage_text[] =
 
 const char cli_common_help[] =
     "  --degree 2|3  --atlas auto|holomorphic|cone  --threads N  --knot-fraction F\n"
-    "  --form-coefficients C,...  --refine-singular N  --compact  --max-faces N  --max-vertices N   (see 'osdm help')\n";
+    "  --form-coefficients C,...  --refine-singular N  --control greville|fit  --compact  --max-faces N\n"
+    "  --max-vertices N   (see 'osdm help')\n";
 
 /* The read limits of --max-faces / --max-vertices: one command runs per process, and
  * cli_load_mesh, called by every command after its options are parsed, reads them. */
@@ -135,6 +140,14 @@ int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options
         o->compact = 1;
         return 1;
     }
+    if (!strcmp(a, "--control")) {
+        if (!has) return cli_usage_error("%s: --control needs a value", cmd), -1;
+        const char *v = argv[++*i];
+        if (strcmp(v, "greville") && strcmp(v, "fit"))
+            return cli_usage_error("%s: unknown control point kind '%s' (greville or fit)", cmd, v), -1;
+        o->control = v;
+        return 1;
+    }
     if (!strcmp(a, "--atlas")) {
         if (!has) return cli_usage_error("%s: --atlas needs a value", cmd), -1;
         const char *v = argv[++*i];
@@ -166,6 +179,7 @@ osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spli
     osdm_spline_options_default(&so);
     so.degree = o->degree;
     so.compact = o->compact;
+    if (o->control && !strcmp(o->control, "fit")) so.control_points = OSDM_CONTROL_FIT;
     if (o->refine_singular >= 0) so.singular_refinement = o->refine_singular;
     so.threads = o->threads;
     if (o->knot_fraction > 0) so.knot_fraction = o->knot_fraction;

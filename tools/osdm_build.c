@@ -71,6 +71,9 @@ static osdm_status check_options(const cli_options *o, osdm_error *err)
                (!strcmp(o->atlas, "cone") ? OSDM_ATLAS_CONE : OSDM_ATLAS_HOLOMORPHIC) != saved.atlas_kind) {
         what = "--atlas";
         snprintf(given, sizeof given, "%s", o->atlas);
+    } else if (o->control && (!strcmp(o->control, "fit") ? OSDM_CONTROL_FIT : OSDM_CONTROL_GREVILLE) != saved.control_kind) {
+        what = "--control";
+        snprintf(given, sizeof given, "%s", o->control);
     } else if (o->num_form_coefficients > 0) {
         int same = o->num_form_coefficients == saved.h.ncoef;
         for (int i = 0; same && i < saved.h.ncoef; ++i) same = o->form_coefficients[i] == saved.h.coefficients[i];

@@ -19,6 +19,7 @@ typedef struct cli_options {
     int threads;            /* --threads, 0 = all */
     double knot_fraction;   /* --knot-fraction, 0 = the library's default */
     int compact;            /* --compact: no compiled evaluation cells (less memory, slower) */
+    const char *control;    /* --control greville|fit, NULL if not given */
     int refine_singular;    /* --refine-singular N */
     double form_coefficients[64]; /* --form-coefficients c1,c2,...: explicit holomorphic form */
     int num_form_coefficients;

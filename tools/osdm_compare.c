@@ -13,7 +13,8 @@
 
 static const char compare_help[] =
     "usage: osdm compare MESH [--json] [--report DIR] [--rate R] [--samples N] [--isolation L]\n"
-    "                         [--degree 2|3] [--atlas auto|holomorphic|cone] [--threads N] [--seed S]\n"
+    "                         [--degree 2|3] [--atlas auto|holomorphic|cone] [--control greville|fit]\n"
+    "                         [--threads N] [--seed S]\n"
     "                         [--edge-points N] [--points N] [--repeats N] [--no-bench]\n"
     "                         [--cone-vs-holomorphic]\n"
     "       osdm compare --markdown MESH... [options]   one table row per mesh (README's figures)\n"
@@ -137,6 +138,11 @@ static int parse_args(const char *cmd, const char *help, int argc, char **argv, 
         } else if (!strcmp(s, "--atlas")) {
             if (!v || !parse_atlas(v, &o->atlas))
                 return cli_usage_error("%s: --atlas must be auto, holomorphic or cone", cmd);
+            ++i;
+        } else if (!strcmp(s, "--control")) {
+            if (!v || (strcmp(v, "greville") && strcmp(v, "fit")))
+                return cli_usage_error("%s: --control must be greville or fit", cmd);
+            o->control = !strcmp(v, "fit") ? OSDM_CONTROL_FIT : OSDM_CONTROL_GREVILLE;
             ++i;
         } else if (!strcmp(s, "--markdown") && allow_report) {
             a->markdown = 1;

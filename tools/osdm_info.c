@@ -166,6 +166,7 @@ int cmd_info(int argc, char **argv)
         cJSON_AddNumberToObject(kn, "min_margin", si.knot_min_margin);
         cJSON_AddNumberToObject(kn, "violations", si.knot_violations);
         cJSON_AddNumberToObject(kn, "fraction", si.knot_fraction);
+        cJSON_AddStringToObject(o, "control_kind", si.control_kind == OSDM_CONTROL_FIT ? "fit" : "greville");
         cJSON_AddNumberToObject(o, "max_patch_size", si.max_patch_size);
         cJSON_AddNumberToObject(o, "core_area_fraction", si.core_area_fraction);
         cJSON_AddNumberToObject(o, "charts", si.charts);
@@ -217,11 +218,12 @@ int cmd_info(int argc, char **argv)
             if (si.phantom_faces || si.boundary_weak_vertices)
                 printf("boundary: phantom strip of %d faces, %d boundary vertices not extended\n",
                        si.phantom_faces, si.boundary_weak_vertices);
-            printf("spline: degree %d  control points %d  patches %d of %d faces  fill patches %d "
+            printf("spline: degree %d  control points %d (%s)  patches %d of %d faces  fill patches %d "
                    "(singular area %.3f %%)\n"
                    "knots: min margin %.3g  violations %d  fraction %g;  core (fast path) %.1f %% of the area, "
                    "memory %.1f KB per patch\n",
-                   si.degree, si.control_points, si.patches, tot.faces, si.fill_patches, 100 * singular_area,
+                   si.degree, si.control_points, si.control_kind == OSDM_CONTROL_FIT ? "fitted" : "Greville",
+                   si.patches, tot.faces, si.fill_patches, 100 * singular_area,
                    si.knot_min_margin,
                    si.knot_violations, si.knot_fraction, 100 * si.core_area_fraction,
                    si.patches ? si.memory_bytes / 1e3 / si.patches : 0.0);

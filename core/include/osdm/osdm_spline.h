@@ -42,6 +42,18 @@ typedef enum osdm_atlas_kind {
     OSDM_ATLAS_CONE = 2
 } osdm_atlas_kind;
 
+/* Where control points come from (the stencils from base vertices). */
+typedef enum osdm_control_kind {
+    OSDM_CONTROL_GREVILLE = 0, /* the mesh (piecewise linear) at each control point's Greville site:
+                                  the spline hugs the polyhedron and bends in narrow strips along
+                                  its edges (smooth, but faceted: curvature spikes there) */
+    OSDM_CONTROL_FIT = 1       /* a moving-least-squares cubic through the nearby vertices, taken at
+                                  each control point's knots (its blossom): a fair surface that
+                                  approximates the vertices, as Loop's does. Only on components
+                                  without singular points (genus 1, boundaries); components with
+                                  zeros, cones or a pole keep the Greville points */
+} osdm_control_kind;
+
 typedef struct osdm_spline_options {
     int degree;                   /* 2 or 3; 0 selects 3 (1 and 4..8 work, untested) */
     osdm_atlas_kind atlas;
@@ -61,6 +73,7 @@ typedef struct osdm_spline_options {
                                      up to rounding (the cells' core polynomial vs the recurrence).
                                      0 (default): cells up to OSDM_SPLINE_CELLS_MAX_FACES faces,
                                      none above (a 10^6-face mesh would need ~30 GB with them) */
+    osdm_control_kind control_points; /* default OSDM_CONTROL_GREVILLE */
 } osdm_spline_options;
 
 #define OSDM_SPLINE_CELLS_MAX_FACES 250000
@@ -175,6 +188,8 @@ typedef struct osdm_spline_info {
     double cone_metric_residual;  /* max |angle sum - target| of the flat metric (0 without one) */
     double cone_angle_error;      /* max |total angle - 2 pi (2g - 1)| at its cones, in the atlas frames */
     int cone_metric_iterations;   /* its Newton steps */
+    int control_kind;             /* osdm_control_kind the control points were made with */
+    int control_fitted;           /* control points with fitted stencils (OSDM_CONTROL_FIT; 0 for a saved spline) */
     double seconds_homology, seconds_conformal, seconds_atlas, seconds_knots, seconds_control_net,
         seconds_patches;
 } osdm_spline_info;

@@ -69,7 +69,7 @@
  *       i32 degree         1 .. 8 (2 or 3 in practice)
  *       i32 atlas          osdm_atlas_kind asked for: 0 auto, 1 holomorphic, 2 cone
  *       i32 chart_faces    effective faces per shared development (> 0), as the patch table is rebuilt
- *       i32 reserved       0
+ *       i32 control_points osdm_control_kind: 0 Greville, 1 fitted (0 before it existed)
  *       f64 knot_fraction  in (0, 0.5)
  *   "MESH"  the mesh, enough for osdm_mesh_create to rebuild it exactly (24 + 24 nv [positions] + 16 nf bytes)
  *       i32 num_vertices   nv >= 1 (as given, unused vertices included)

@@ -1,0 +1,484 @@
+/* controlnet_fit.c: fitted control points (osdm_controlnet_fit, controlnet.h):
+ * each control point's stencil from a least-squares polynomial fitted to the base
+ * vertices around its home face, taken at the key's knots by its blossom. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "controlnet.h"
+#include "dms.h"
+#include "error.h"
+
+#define FIT_MAX_RING 1024
+#define FIT_MAX_PTS 512
+#define FIT_MAX_MONO 10 /* degree <= 3 */
+#define FIT_RADIUS 1.5 /* MLS support radius / the distance to the 2K-th nearest sample */
+#define FIT_TWO_PI 6.28318530717958647692
+
+/* Exponents (i, j) of the monomials s^i t^j of degree <= 3, by increasing degree. */
+static const int fit_i[FIT_MAX_MONO] = {0, 1, 0, 2, 1, 0, 3, 2, 1, 0};
+static const int fit_j[FIT_MAX_MONO] = {0, 0, 1, 0, 1, 2, 0, 1, 2, 3};
+
+/* The blossom of degree n of s^i t^j at the n points X (local coordinates): the mean over
+ * the ways of giving i of the arguments to s and j others to t of the products. */
+static double blossom_monomial(int n, int i, int j, const double *X)
+{
+    int total = 1;
+    for (int q = 0; q < n; ++q) total *= 3;
+    double sum = 0.0;
+    int count = 0;
+    for (int code = 0; code < total; ++code) {
+        int c = code, ni = 0, nj = 0;
+        double prod = 1.0;
+        for (int q = 0; q < n; ++q, c /= 3) {
+            const int d = c % 3;
+            if (d == 1) {
+                prod *= X[2 * q];
+                ++ni;
+            } else if (d == 2) {
+                prod *= X[2 * q + 1];
+                ++nj;
+            }
+        }
+        if (ni == i && nj == j) {
+            sum += prod;
+            ++count;
+        }
+    }
+    return count ? sum / count : 0.0;
+}
+
+/* Cholesky solve of the K x K system G x = b for nrhs right-hand sides (columns of B, stride
+ * nrhs), in place; 0 if G is not safely positive definite. */
+static int chol_solve(double *G, int K, double *B, int nrhs)
+{
+    double dmax = 0.0;
+    for (int q = 0; q < K; ++q) dmax = fmax(dmax, G[q * K + q]);
+    for (int c = 0; c < K; ++c) {
+        double d = G[c * K + c];
+        for (int q = 0; q < c; ++q) d -= G[c * K + q] * G[c * K + q];
+        if (!(d > 1e-12 * dmax)) return 0;
+        d = sqrt(d);
+        G[c * K + c] = d;
+        for (int r = c + 1; r < K; ++r) {
+            double x = G[r * K + c];
+            for (int q = 0; q < c; ++q) x -= G[r * K + q] * G[c * K + q];
+            G[r * K + c] = x / d;
+        }
+    }
+    for (int col = 0; col < nrhs; ++col) {
+        for (int r = 0; r < K; ++r) {
+            double x = B[r * nrhs + col];
+            for (int q = 0; q < r; ++q) x -= G[r * K + q] * B[q * nrhs + col];
+            B[r * nrhs + col] = x / G[r * K + r];
+        }
+        for (int r = K - 1; r >= 0; --r) {
+            double x = B[r * nrhs + col];
+            for (int q = r + 1; q < K; ++q) x -= G[q * K + r] * B[q * nrhs + col];
+            B[r * nrhs + col] = x / G[r * K + r];
+        }
+    }
+    return 1;
+}
+
+/* The angle at corner c of the triangle q (6 doubles). */
+static double corner_angle(const double *q, int c)
+{
+    const double *p0 = q + 2 * c, *p1 = q + 2 * ((c + 1) % 3), *p2 = q + 2 * ((c + 2) % 3);
+    const double ux = p1[0] - p0[0], uy = p1[1] - p0[1], vx = p2[0] - p0[0], vy = p2[1] - p0[1];
+    return fabs(atan2(ux * vy - uy * vx, ux * vx + uy * vy));
+}
+
+/* Moving least squares: the polynomial of degree min(n, 3) (K terms) fitted to samples sxy
+ * (ns of them) with the weights (1 - r)^4 (4 r + 1), r = |x - x0| / R, its terms of degree >= 2
+ * damped by 1e-3 of the normal matrix's mean diagonal (affine data is fitted exactly), taken
+ * as its blossom of degree n at the nx points X (or as its value at x0 when X is NULL): w[q]
+ * for each sample, 0 beyond R. 0 where fewer than K + 2 samples lie within R or the normal
+ * matrix is not safely definite. */
+static int mls_weights(const double *sxy, int ns, const double x0[2], double R, int n, int K, const double *X, int nx,
+                       double *w)
+{
+    double G[FIT_MAX_MONO * FIT_MAX_MONO] = {0}, B[FIT_MAX_MONO * FIT_MAX_PTS];
+    int inside = 0;
+    if (ns < 2 * K) return 0;
+    { /* R: a multiple of the distance to the 2K-th nearest sample */
+        double d[FIT_MAX_PTS];
+        for (int q = 0; q < ns; ++q) d[q] = hypot(sxy[2 * q] - x0[0], sxy[2 * q + 1] - x0[1]);
+        for (int a = 0; a < 2 * K; ++a) { /* partial selection sort */
+            int b = a;
+            for (int q = a + 1; q < ns; ++q)
+                if (d[q] < d[b]) b = q;
+            const double x = d[a];
+            d[a] = d[b];
+            d[b] = x;
+        }
+        R *= d[2 * K - 1];
+    }
+    for (int q = 0; q < ns; ++q) {
+        const double dx = sxy[2 * q] - x0[0], dy = sxy[2 * q + 1] - x0[1], r = hypot(dx, dy) / R;
+        const double wt = r < 1 ? (1 - r) * (1 - r) * (1 - r) * (1 - r) * (4 * r + 1) : 0.0;
+        inside += wt > 0;
+        if (wt == 0) {
+            for (int r0 = 0; r0 < K; ++r0) B[r0 * ns + q] = 0;
+            continue;
+        }
+        const double px[4] = {1, dx, dx * dx, dx * dx * dx}, py[4] = {1, dy, dy * dy, dy * dy * dy};
+        double phi[FIT_MAX_MONO];
+        for (int k = 0; k < K; ++k) phi[k] = px[fit_i[k]] * py[fit_j[k]];
+        for (int r0 = 0; r0 < K; ++r0) {
+            B[r0 * ns + q] = wt * phi[r0];
+            for (int c = 0; c < K; ++c) G[r0 * K + c] += wt * phi[r0] * phi[c];
+        }
+    }
+    if (inside < K + 2) return 0;
+    double tr = 0;
+    for (int r0 = 0; r0 < K; ++r0) tr += G[r0 * K + r0];
+    for (int r0 = 3; r0 < K; ++r0) G[r0 * K + r0] += 1e-3 * tr / K;
+    if (!chol_solve(G, K, B, ns)) return 0;
+    double bl[FIT_MAX_MONO] = {1.0};
+    if (X) {
+        double Xc[2 * (OSDM_DMS_MAX_DEGREE + 1)];
+        for (int j = 0; j < nx; ++j) {
+            Xc[2 * j] = X[2 * j] - x0[0];
+            Xc[2 * j + 1] = X[2 * j + 1] - x0[1];
+        }
+        for (int k = 0; k < K; ++k) bl[k] = blossom_monomial(n, fit_i[k], fit_j[k], Xc);
+    }
+    for (int q = 0; q < ns; ++q) {
+        double s = 0;
+        for (int k = 0; k < K; ++k) s += bl[k] * B[k * ns + q];
+        w[q] = s;
+    }
+    return 1;
+}
+
+/* The home face of control point key `key` and the key's beta over that face's corners. */
+static int home_of(const osdm_mesh *m, int n, const osdm_cp_key *key, int beta[3])
+{
+    beta[0] = beta[1] = beta[2] = 0;
+    if (key->kind == OSDM_CP_VERTEX) {
+        const int h = m->vert_he[key->id];
+        beta[h % 3] = n;
+        return h / 3;
+    }
+    if (key->kind == OSDM_CP_EDGE) {
+        const int h = m->edge_he[key->id], oc = h % 3;
+        beta[oc] = key->beta[0];
+        beta[(oc + 1) % 3] = n - key->beta[0];
+        return h / 3;
+    }
+    memcpy(beta, key->beta, sizeof(int) * 3);
+    return key->id;
+}
+
+typedef struct fit_row {
+    int n;
+    int *idx;
+    double *w;
+} fit_row;
+
+osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                const unsigned char *is_data, const unsigned char *fit_face, osdm_controlnet *cn,
+                                int *nfitted, osdm_error *err)
+{
+    const int n = cn->degree, d = n < 3 ? n : 3, K = (d + 1) * (d + 2) / 2;
+    *nfitted = 0;
+    if (n < 1) return OSDM_OK;
+    fit_row *rows = calloc((size_t)(cn->ncp > 0 ? cn->ncp : 1), sizeof *rows);
+    fit_row *vrow = calloc((size_t)(m->nv > 0 ? m->nv : 1), sizeof *vrow); /* smoothed vertex positions */
+    double *vbest = malloc(sizeof(double) * (size_t)(m->nv > 0 ? m->nv : 1));
+    if (!vrow || !vbest) {
+        free(rows);
+        rows = NULL;
+    }
+    for (int v = 0; vbest && v < m->nv; ++v) vbest[v] = INFINITY;
+    int *first = malloc(sizeof(int) * (size_t)(m->nf + 1)), *order = malloc(sizeof(int) * (size_t)(cn->ncp + 1));
+    if (!rows || !first || !order) {
+        free(rows);
+        free(first);
+        free(order);
+        free(vrow);
+        free(vbest);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    /* control points grouped by home face (one development per face) */
+    for (int t = 0; t <= m->nf; ++t) first[t] = 0;
+    for (int i = 0; i < cn->ncp; ++i) {
+        int beta[3];
+        ++first[home_of(m, n, &cn->key[i], beta) + 1];
+    }
+    for (int t = 0; t < m->nf; ++t) first[t + 1] += first[t];
+    {
+        int *fill = malloc(sizeof(int) * (size_t)(m->nf + 1));
+        if (!fill) {
+            free(rows);
+            free(first);
+            free(order);
+            return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        }
+        memcpy(fill, first, sizeof(int) * (size_t)(m->nf + 1));
+        for (int i = 0; i < cn->ncp; ++i) {
+            int beta[3];
+            order[fill[home_of(m, n, &cn->key[i], beta)]++] = i;
+        }
+        free(fill);
+    }
+    osdm_status st = OSDM_OK;
+    unsigned *fstamp = calloc((size_t)(m->nf + 1), sizeof *fstamp), *vstamp = calloc((size_t)(m->nv + 1), sizeof *vstamp);
+    unsigned cur = 0;
+    double *angle = malloc(sizeof(double) * (size_t)(m->nv + 1)); /* per vertex, valid where vstamp == cur */
+    if (!fstamp || !vstamp || !angle) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    int ring[FIT_MAX_RING], vid[FIT_MAX_PTS], svid[FIT_MAX_PTS];
+    osdm_rigid2 maps[FIT_MAX_RING];
+    double xy[2 * FIT_MAX_PTS], sxy[2 * FIT_MAX_PTS], wq[FIT_MAX_PTS];
+    const osdm_rigid2 id = osdm_rigid2_identity();
+    /* pass 0 fits the control points; pass 1 the positions of the vertices that the rows left
+     * without a fit need (their Greville sites' corners) */
+    unsigned char *need = calloc((size_t)(m->nv + 1), 1);
+    if (!need && !st) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int pass = 0; pass < 2 && !st; ++pass) {
+        if (pass == 1) {
+            int any = 0;
+            for (int i = 0; i < cn->ncp; ++i) {
+                if (rows[i].n) continue;
+                for (int q = cn->stencil_offset[i]; q < cn->stencil_offset[i + 1]; ++q)
+                    if (cn->stencil_index[q] < m->nv) any = need[cn->stencil_index[q]] = 1;
+            }
+            if (!any) break;
+        }
+        for (int t = 0; t < m->nf && !st; ++t) {
+            if ((pass == 0 && first[t] == first[t + 1]) || (fit_face && !fit_face[t])) continue;
+            /* the faces sharing a vertex with t, grown ring by ring until they hold enough data
+             * vertices (a refined region's midpoints carry no data of their own) */
+            int nr = osdm_atlas_face_ring(m, t, ring, FIT_MAX_RING);
+            if (nr > FIT_MAX_RING) continue;
+            for (int round = 0; round < 8; ++round) {
+                int ndata = 0;
+                ++cur;
+                for (int r = 0; r < nr; ++r)
+                    for (int c = 0; c < 3; ++c) {
+                        const int v = m->tri[3 * ring[r] + c];
+                        if (is_data[v] && vstamp[v] != cur) {
+                            vstamp[v] = cur;
+                            ++ndata;
+                        }
+                    }
+                if (round > 0 && ndata >= 4 * K) break;
+                ++cur;
+                for (int r = 0; r < nr; ++r) fstamp[ring[r]] = cur;
+                const int nr0 = nr;
+                int grown[FIT_MAX_RING];
+                for (int r = 0; r < nr0 && nr < FIT_MAX_RING; ++r) {
+                    const int ng = osdm_atlas_face_ring(m, ring[r], grown, FIT_MAX_RING);
+                    for (int g = 0; g < ng && g < FIT_MAX_RING && nr < FIT_MAX_RING; ++g)
+                        if (fstamp[grown[g]] != cur) {
+                            fstamp[grown[g]] = cur;
+                            ring[nr++] = grown[g];
+                        }
+                }
+                if (nr == nr0) break;
+            }
+            /* one sheet: a face joins only while the angle the kept faces cover around each of its
+             * corners stays within 2 pi (around a cone or a zero of the form the ring would
+             * develop onto itself) */
+            ++cur;
+            int kept = 0;
+            for (int r = 0; r < nr; ++r) {
+                int fits = 1;
+                for (int c = 0; c < 3; ++c) {
+                    const int v = m->tri[3 * ring[r] + c];
+                    if (vstamp[v] != cur) {
+                        vstamp[v] = cur;
+                        angle[v] = 0;
+                    }
+                    if (angle[v] + corner_angle(a->corner + 6 * ring[r], c) > FIT_TWO_PI + 1e-6) fits = 0;
+                }
+                if (!fits) continue;
+                for (int c = 0; c < 3; ++c) angle[m->tri[3 * ring[r] + c]] += corner_angle(a->corner + 6 * ring[r], c);
+                ring[kept++] = ring[r];
+            }
+            nr = kept;
+            osdm_error e2;
+            if (osdm_atlas_develop(m, a, t, ring, nr, maps, &e2)) continue; /* Greville rows stay */
+            /* the ring's vertices, once each; a vertex met at two places means the ring wraps
+             * around a cone: Greville rows stay */
+            const double *c0 = a->corner + 6 * t;
+            double cx = (c0[0] + c0[2] + c0[4]) / 3, cy = (c0[1] + c0[3] + c0[5]) / 3, h = 0;
+            for (int c = 0; c < 3; ++c)
+                h = fmax(h, hypot(c0[2 * c] - c0[2 * ((c + 1) % 3)], c0[2 * c + 1] - c0[2 * ((c + 1) % 3) + 1]));
+            int np = 0, wraps = 0;
+            for (int r = 0; r < nr && !wraps; ++r)
+                for (int c = 0; c < 3 && !wraps; ++c) {
+                    double p[2];
+                    osdm_rigid2_apply(&maps[r], a->corner + 6 * ring[r] + 2 * c, p);
+                    const int v = m->tri[3 * ring[r] + c];
+                    int q = 0;
+                    while (q < np && vid[q] != v) ++q;
+                    if (q < np) {
+                        if (hypot(p[0] - cx - h * xy[2 * q], p[1] - cy - h * xy[2 * q + 1]) > 1e-9 * h) wraps = 1;
+                        continue;
+                    }
+                    if (np == FIT_MAX_PTS) {
+                        wraps = 1;
+                        break;
+                    }
+                    vid[np] = v;
+                    xy[2 * np] = (p[0] - cx) / h;
+                    xy[2 * np + 1] = (p[1] - cy) / h;
+                    ++np;
+                }
+            if (wraps) continue;
+            /* the samples: the data vertices among them */
+            int ns = 0;
+            for (int q = 0; q < np; ++q)
+                if (is_data[vid[q]]) {
+                    svid[ns] = vid[q];
+                    sxy[2 * ns] = xy[2 * q];
+                    sxy[2 * ns + 1] = xy[2 * q + 1];
+                    ++ns;
+                }
+            if (ns < K + 2) continue;
+            /* the smoothed positions of the ring's vertices (the fit centred at each), each from the
+             * ring centred nearest to it */
+            for (int q = 0; pass == 1 && q < np && !st; ++q) {
+                const int v = vid[q];
+                if (!need[v]) continue;
+                const double r2 = (xy[2 * q] * xy[2 * q] + xy[2 * q + 1] * xy[2 * q + 1]) * h * h;
+                if (!(r2 < vbest[v])) continue;
+                if (!mls_weights(sxy, ns, xy + 2 * q, FIT_RADIUS, n, K, NULL, 0, wq)) continue;
+                vbest[v] = r2;
+                if (!vrow[v].idx) {
+                    vrow[v].idx = malloc(sizeof(int) * FIT_MAX_PTS);
+                    vrow[v].w = malloc(sizeof(double) * FIT_MAX_PTS);
+                    if (!vrow[v].idx || !vrow[v].w) {
+                        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                        break;
+                    }
+                }
+                vrow[v].n = 0;
+                for (int l = 0; l < ns; ++l)
+                    if (wq[l] != 0) {
+                        vrow[v].idx[vrow[v].n] = svid[l];
+                        vrow[v].w[vrow[v].n++] = wq[l];
+                    }
+            }
+            double cloud[3][2 * (OSDM_DMS_MAX_DEGREE + 1)];
+            for (int c = 0; c < 3; ++c) osdm_knots_of_vertex(m, a, k, 3 * t + c, &id, cloud[c]);
+            for (int s = first[t]; pass == 0 && s < first[t + 1] && !st; ++s) {
+                const int i = order[s];
+                int beta[3];
+                home_of(m, n, &cn->key[i], beta);
+                double X[2 * (OSDM_DMS_MAX_DEGREE + 1)], site[2] = {0, 0};
+                int nx = 0;
+                for (int c = 0; c < 3; ++c)
+                    for (int j = 0; j < beta[c]; ++j, ++nx) {
+                        X[2 * nx] = (cloud[c][2 * j] - cx) / h;
+                        X[2 * nx + 1] = (cloud[c][2 * j + 1] - cy) / h;
+                        site[0] += X[2 * nx] / n;
+                        site[1] += X[2 * nx + 1] / n;
+                    }
+                if (!mls_weights(sxy, ns, site, FIT_RADIUS, n, K, X, nx, wq)) continue;
+                int cnt = 0;
+                for (int q = 0; q < ns; ++q) cnt += wq[q] != 0;
+                rows[i].idx = malloc(sizeof(int) * (size_t)(cnt + 1));
+                rows[i].w = malloc(sizeof(double) * (size_t)(cnt + 1));
+                if (!rows[i].idx || !rows[i].w) {
+                    st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                    break;
+                }
+                for (int q = 0; q < ns; ++q)
+                    if (wq[q] != 0) {
+                        rows[i].idx[rows[i].n] = svid[q];
+                        rows[i].w[rows[i].n++] = wq[q];
+                    }
+                ++*nfitted;
+            }
+        }
+    }
+    free(need);
+    /* a control point homed where the ring wraps (a cone's star): its Greville site on the
+     * smoothed vertex positions, so that it lies on the fitted surfaces around it */
+    for (int i = 0; i < cn->ncp && !st; ++i) {
+        if (rows[i].n) continue;
+        int cap = 0;
+        for (int q = cn->stencil_offset[i]; q < cn->stencil_offset[i + 1]; ++q) {
+            const int v = cn->stencil_index[q];
+            cap += v < m->nv && vrow[v].n ? vrow[v].n : 1;
+        }
+        rows[i].idx = malloc(sizeof(int) * (size_t)(cap + 1));
+        rows[i].w = malloc(sizeof(double) * (size_t)(cap + 1));
+        if (!rows[i].idx || !rows[i].w) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            break;
+        }
+        for (int q = cn->stencil_offset[i]; q < cn->stencil_offset[i + 1]; ++q) {
+            const int v = cn->stencil_index[q];
+            const double wq = cn->stencil_weight[q];
+            const int has = v < m->nv && vrow[v].n;
+            const int nl = has ? vrow[v].n : 1;
+            for (int l = 0; l < nl; ++l) {
+                const int u = has ? vrow[v].idx[l] : v;
+                const double w = wq * (has ? vrow[v].w[l] : 1.0);
+                int r = 0;
+                while (r < rows[i].n && rows[i].idx[r] != u) ++r;
+                if (r == rows[i].n) {
+                    rows[i].idx[r] = u;
+                    rows[i].w[r] = 0;
+                    ++rows[i].n;
+                }
+                rows[i].w[r] += w;
+            }
+        }
+    }
+    for (int v = 0; v < m->nv; ++v) {
+        free(vrow[v].idx);
+        free(vrow[v].w);
+    }
+    free(vrow);
+    free(vbest);
+    free(fstamp);
+    free(vstamp);
+    free(angle);
+    /* the new CSR */
+    size_t len = 0;
+    for (int i = 0; i < cn->ncp; ++i)
+        len += rows[i].n ? (size_t)rows[i].n : (size_t)(cn->stencil_offset[i + 1] - cn->stencil_offset[i]);
+    int *off = malloc(sizeof(int) * (size_t)(cn->ncp + 1)), *idx = malloc(sizeof(int) * (len + 1));
+    double *w = malloc(sizeof(double) * (len + 1));
+    if (!st && (!off || !idx || !w)) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    if (!st) {
+        size_t at = 0;
+        off[0] = 0;
+        for (int i = 0; i < cn->ncp; ++i) {
+            if (rows[i].n) {
+                memcpy(idx + at, rows[i].idx, sizeof(int) * (size_t)rows[i].n);
+                memcpy(w + at, rows[i].w, sizeof(double) * (size_t)rows[i].n);
+                at += (size_t)rows[i].n;
+            } else {
+                for (int q = cn->stencil_offset[i]; q < cn->stencil_offset[i + 1]; ++q, ++at) {
+                    idx[at] = cn->stencil_index[q];
+                    w[at] = cn->stencil_weight[q];
+                }
+            }
+            off[i + 1] = (int)at;
+        }
+        free(cn->stencil_offset);
+        free(cn->stencil_index);
+        free(cn->stencil_weight);
+        cn->stencil_offset = off;
+        cn->stencil_index = idx;
+        cn->stencil_weight = w;
+    } else {
+        free(off);
+        free(idx);
+        free(w);
+    }
+    for (int i = 0; i < cn->ncp; ++i) {
+        free(rows[i].idx);
+        free(rows[i].w);
+    }
+    free(rows);
+    free(first);
+    free(order);
+    return st;
+}
