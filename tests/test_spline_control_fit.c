@@ -1,0 +1,190 @@
+/* test_spline_control_fit.c: fitted control points (OSDM_CONTROL_FIT, core/controlnet_fit.c)
+ * against the Greville ones. On the closed genus-1 dev meshes the fitted spline has no
+ * curvature spikes along the mesh edges (the Greville spline's 99th percentile and maximum of
+ * |H| fall by large factors, the maximum stays within a small factor of the 99th percentile)
+ * and stays near the mesh; every stencil sums to 1; components with singular points keep
+ * the Greville stencils exactly; a saved spline keeps its kind and stencils. (Linear precision
+ * with fitted points: test_spline_boundary.) */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "osdm/osdm_spline_io.h"
+#include "spline_testutil.h"
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+typedef struct curv_figures {
+    double p99, max; /* of |H| x diagonal over a grid of every face */
+} curv_figures;
+
+static curv_figures curvature(st_spline *c)
+{
+    const int G = 6, nf = c->m->nf;
+    double *hs = malloc(sizeof(double) * (size_t)nf * G * G);
+    int n = 0;
+    for (int f = 0; f < nf; ++f)
+        for (int a = 0; a < G; ++a)
+            for (int b = 0; a + b < G; ++b) {
+                double e[18], nrm[3], H, K;
+                assert_int_equal(st_eval(c, f, (a + 1.0 / 3) / G, (b + 1.0 / 3) / G, 0, e), 0);
+                st_curvature(e, nrm, &H, &K);
+                assert_true(isfinite(H));
+                hs[n++] = fabs(H) * c->diag;
+            }
+    qsort(hs, (size_t)n, sizeof *hs, cmp_double);
+    curv_figures r = {hs[(int)(0.99 * (n - 1))], hs[n - 1]};
+    free(hs);
+    return r;
+}
+
+static void build(st_spline *c, osdm_mesh *m, osdm_control_kind kind)
+{
+    osdm_spline_options o;
+    osdm_spline_options_default(&o);
+    o.control_points = kind;
+    assert_int_equal(st_build_opts(c, m, &o), 0);
+}
+
+static void check_sums(const osdm_spline *s)
+{
+    const int *off, *idx;
+    const double *w;
+    osdm_spline_control_stencils(s, &off, &idx, &w);
+    double worst = 0;
+    for (int i = 0; i < osdm_spline_num_control_points(s); ++i) {
+        double sum = 0;
+        for (int k = off[i]; k < off[i + 1]; ++k) sum += w[k];
+        worst = fmax(worst, fabs(sum - 1));
+    }
+    assert_true(worst <= 1e-12);
+}
+
+static void check_fair(const char *name)
+{
+    osdm_mesh *m = st_load_shared(name);
+    assert_non_null(m);
+    st_spline g, f;
+    build(&g, m, OSDM_CONTROL_GREVILLE);
+    build(&f, m, OSDM_CONTROL_FIT);
+    osdm_spline_info in;
+    osdm_spline_get_info(f.s, &in);
+    assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
+    assert_int_equal(in.control_fitted, in.control_points); /* no singular point: every row fitted */
+    check_sums(f.s);
+    const curv_figures cg = curvature(&g), cf = curvature(&f);
+    /* the fitted surface stays near the Greville one (which follows the mesh to ~1e-3) */
+    double dmax = 0;
+    st_rng r = {5};
+    for (int i = 0; i < 4000; ++i) {
+        const int face = st_rndi(&r, m->nf);
+        double u, v, eg[18], ef[18];
+        st_rnd_uv(&r, 0, &u, &v);
+        assert_int_equal(st_eval(&g, face, u, v, 0, eg), 0);
+        assert_int_equal(st_eval(&f, face, u, v, 0, ef), 0);
+        dmax = fmax(dmax, st_maxdiff(eg, ef, 3) / g.diag);
+    }
+    print_message("%s: |H| x diagonal, Greville p99 %.1f max %.1f; fitted p99 %.1f max %.1f; the surfaces %.2e "
+                  "of the diagonal apart\n",
+                  name, cg.p99, cg.max, cf.p99, cf.max, dmax);
+    assert_true(cf.p99 < 0.3 * cg.p99);
+    assert_true(cf.max < 0.3 * cg.max);
+    assert_true(cf.max < 3 * cf.p99);
+    assert_true(dmax < 1e-2);
+    st_free(&g);
+    st_free(&f);
+    osdm_mesh_destroy(m);
+}
+
+static void test_torus_is_fair(void **state)
+{
+    (void)state;
+    check_fair("torus.off");
+}
+
+static void test_knot_is_fair(void **state)
+{
+    (void)state;
+    check_fair("knot.obj");
+}
+
+/* Components with singular points keep the Greville stencils, entry for entry. */
+static void test_singular_components_keep_greville(void **state)
+{
+    (void)state;
+    osdm_mesh *m = st_load_shared("eight.off");
+    assert_non_null(m);
+    st_spline g, f;
+    build(&g, m, OSDM_CONTROL_GREVILLE);
+    build(&f, m, OSDM_CONTROL_FIT);
+    osdm_spline_info in;
+    osdm_spline_get_info(f.s, &in);
+    assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
+    assert_int_equal(in.control_fitted, 0);
+    const int *og, *ig, *of, *if_;
+    const double *wg, *wf;
+    osdm_spline_control_stencils(g.s, &og, &ig, &wg);
+    osdm_spline_control_stencils(f.s, &of, &if_, &wf);
+    const int ncp = osdm_spline_num_control_points(g.s);
+    assert_int_equal(osdm_spline_num_control_points(f.s), ncp);
+    assert_memory_equal(og, of, sizeof(int) * (size_t)(ncp + 1));
+    assert_memory_equal(ig, if_, sizeof(int) * (size_t)og[ncp]);
+    assert_memory_equal(wg, wf, sizeof(double) * (size_t)og[ncp]);
+    st_free(&g);
+    st_free(&f);
+    osdm_mesh_destroy(m);
+}
+
+/* A saved spline keeps the kind (OPTS) and the fitted stencils. */
+static void test_saved_keeps_kind(void **state)
+{
+    (void)state;
+    osdm_mesh *m = st_load_shared("torus.off");
+    assert_non_null(m);
+    st_spline f;
+    build(&f, m, OSDM_CONTROL_FIT);
+    void *buf = NULL;
+    size_t size = 0;
+    osdm_error err;
+    assert_int_equal(osdm_spline_save(f.s, &buf, &size, &err), OSDM_OK);
+    osdm_spline *l = NULL;
+    assert_int_equal(osdm_spline_load(buf, size, &l, &err), OSDM_OK);
+    osdm_spline_info in;
+    osdm_spline_get_info(l, &in);
+    assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
+    const int *o1, *i1, *o2, *i2;
+    const double *w1, *w2;
+    osdm_spline_control_stencils(f.s, &o1, &i1, &w1);
+    osdm_spline_control_stencils(l, &o2, &i2, &w2);
+    const int ncp = osdm_spline_num_control_points(f.s);
+    assert_int_equal(osdm_spline_num_control_points(l), ncp);
+    assert_memory_equal(o1, o2, sizeof(int) * (size_t)(ncp + 1));
+    assert_memory_equal(i1, i2, sizeof(int) * (size_t)o1[ncp]);
+    assert_memory_equal(w1, w2, sizeof(double) * (size_t)o1[ncp]);
+    osdm_spline_destroy(l);
+    free(buf);
+    st_free(&f);
+    osdm_mesh_destroy(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_torus_is_fair),
+        cmocka_unit_test(test_knot_is_fair),
+        cmocka_unit_test(test_singular_components_keep_greville),
+        cmocka_unit_test(test_saved_keeps_kind),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
