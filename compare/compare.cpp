@@ -35,6 +35,8 @@ osdm_status checkOptions(const osdm_compare_options &o, osdm_error *err)
     if (o.bench_points < 1 || o.bench_points > 100000000) return bad("compare: bench points must be in 1..1e8");
     if (o.bench_repeats < 1 || o.bench_repeats > 99) return bad("compare: bench repeats must be in 1..99");
     if (o.atlas_pair != 0 && o.atlas_pair != 1) return bad("compare: atlas_pair must be 0 or 1");
+    if (o.control != OSDM_CONTROL_GREVILLE && o.control != OSDM_CONTROL_FIT)
+        return bad("compare: control must be OSDM_CONTROL_GREVILLE or OSDM_CONTROL_FIT");
     if (o.render_width < 8 || o.render_height < 8 || o.render_width > 8192 || o.render_height > 8192)
         return bad("compare: render size must be in 8..8192");
     return OSDM_OK;

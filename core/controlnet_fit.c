@@ -152,6 +152,33 @@ static int mls_weights(const double *sxy, int ns, const double x0[2], double R, 
     return 1;
 }
 
+/* mls_weights on the samples consistent with the surface around x0: where the mesh has
+ * positions, a sample whose position lies farther from p0 (x0's position) than 3 times its
+ * chart distance (times `scale`, 3-D length per chart unit) plus a quarter of `scale` comes
+ * from another sheet of a development that overlaps itself (around a boundary that turns
+ * more than once) and is left out (weight 0). */
+static int fit_at(const osdm_mesh *m, const double *sxy, const int *svid, int ns, const double x0[2],
+                  const double p0[3], double scale, int n, int K, const double *X, int nx, double *w)
+{
+    if (!m->pos || !p0) return mls_weights(sxy, ns, x0, FIT_RADIUS, n, K, X, nx, w);
+    double sub[2 * FIT_MAX_PTS], wsub[FIT_MAX_PTS];
+    int map[FIT_MAX_PTS], nsub = 0;
+    for (int q = 0; q < ns; ++q) {
+        const double *p = m->pos + 3 * (size_t)svid[q];
+        const double d3 = sqrt((p[0] - p0[0]) * (p[0] - p0[0]) + (p[1] - p0[1]) * (p[1] - p0[1]) +
+                               (p[2] - p0[2]) * (p[2] - p0[2]));
+        const double d2 = hypot(sxy[2 * q] - x0[0], sxy[2 * q + 1] - x0[1]);
+        w[q] = 0;
+        if (d3 > scale * (3 * d2 + 0.25)) continue;
+        sub[2 * nsub] = sxy[2 * q];
+        sub[2 * nsub + 1] = sxy[2 * q + 1];
+        map[nsub++] = q;
+    }
+    if (!mls_weights(sub, nsub, x0, FIT_RADIUS, n, K, X, nx, wsub)) return 0;
+    for (int q = 0; q < nsub; ++q) w[map[q]] = wsub[q];
+    return 1;
+}
+
 /* The home face of control point key `key` and the key's beta over that face's corners. */
 static int home_of(const osdm_mesh *m, int n, const osdm_cp_key *key, int beta[3])
 {
@@ -306,6 +333,17 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
             double cx = (c0[0] + c0[2] + c0[4]) / 3, cy = (c0[1] + c0[3] + c0[5]) / 3, h = 0;
             for (int c = 0; c < 3; ++c)
                 h = fmax(h, hypot(c0[2 * c] - c0[2 * ((c + 1) % 3)], c0[2 * c + 1] - c0[2 * ((c + 1) % 3) + 1]));
+            double scale = 0; /* 3-D length per chart unit of t's frame, times h */
+            if (m->pos) {
+                double l3 = 0, l2 = 0;
+                for (int c = 0; c < 3; ++c) {
+                    const double *p = m->pos + 3 * (size_t)m->tri[3 * t + c];
+                    const double *q = m->pos + 3 * (size_t)m->tri[3 * t + (c + 1) % 3];
+                    l3 += sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+                    l2 += hypot(c0[2 * c] - c0[2 * ((c + 1) % 3)], c0[2 * c + 1] - c0[2 * ((c + 1) % 3) + 1]);
+                }
+                scale = l2 > 0 ? l3 / l2 * h : 0;
+            }
             int np = 0, wraps = 0;
             for (int r = 0; r < nr && !wraps; ++r)
                 for (int c = 0; c < 3 && !wraps; ++c) {
@@ -345,7 +383,9 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
                 if (!need[v]) continue;
                 const double r2 = (xy[2 * q] * xy[2 * q] + xy[2 * q + 1] * xy[2 * q + 1]) * h * h;
                 if (!(r2 < vbest[v])) continue;
-                if (!mls_weights(sxy, ns, xy + 2 * q, FIT_RADIUS, n, K, NULL, 0, wq)) continue;
+                if (!fit_at(m, sxy, svid, ns, xy + 2 * q, m->pos ? m->pos + 3 * (size_t)v : NULL, scale, n, K, NULL, 0,
+                            wq))
+                    continue;
                 vbest[v] = r2;
                 if (!vrow[v].idx) {
                     vrow[v].idx = malloc(sizeof(int) * FIT_MAX_PTS);
@@ -377,7 +417,10 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
                         site[0] += X[2 * nx] / n;
                         site[1] += X[2 * nx + 1] / n;
                     }
-                if (!mls_weights(sxy, ns, site, FIT_RADIUS, n, K, X, nx, wq)) continue;
+                double p0[3] = {0, 0, 0};
+                for (int q = cn->stencil_offset[i]; m->pos && q < cn->stencil_offset[i + 1]; ++q)
+                    for (int c = 0; c < 3; ++c) p0[c] += cn->stencil_weight[q] * m->pos[3 * (size_t)cn->stencil_index[q] + c];
+                if (!fit_at(m, sxy, svid, ns, site, p0, scale, n, K, X, nx, wq)) continue;
                 int cnt = 0;
                 for (int q = 0; q < ns; ++q) cnt += wq[q] != 0;
                 rows[i].idx = malloc(sizeof(int) * (size_t)(cnt + 1));

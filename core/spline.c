@@ -78,8 +78,9 @@ static double now_s(void)
 static int vertex_stencil(const osdm_spline *s, int v, int *idx, double *w, int cap);
 
 /* OSDM_CONTROL_FIT: the control net's stencils fitted (controlnet.h) on the components
- * without singular points (zeros, cones, poles), from the domain vertices that carry data of
- * their own (input vertices and their copies, not refinement midpoints or phantoms). */
+ * without singular points (zeros, cones, poles) and of Euler characteristic >= 0, from the
+ * domain vertices that carry data of their own (input vertices and their copies, not
+ * refinement midpoints or phantoms). */
 static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osdm_error *err)
 {
     const osdm_mesh *dm = s->dm;
@@ -96,6 +97,10 @@ static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osd
         for (int i = 0; i < s->h.nsing; ++i) bad_in[s->h.sing[i].component] = 1;
         for (int i = 0; i < s->ncones; ++i) bad_in[s->cones[i].component] = 1;
         for (int i = 0; i < s->npoles; ++i) bad_in[mesh->vert_comp[s->pole_vertex[i]]] = 1;
+        /* a boundary of negative Euler characteristic carries its curvature on the boundary:
+         * the flat development overlaps itself there */
+        for (int c = 0; c < mesh->ncomp; ++c)
+            if (2 - 2 * mesh->comp[c].genus - mesh->comp[c].boundary_loops < 0) bad_in[c] = 1;
         for (int f = 0; f < mesh->nf && f < dm->nf; ++f)
             if (bad_in[mesh->tri_comp[f]]) bad_dom[dm->tri_comp[f]] = 1;
         for (int f = 0; f < dm->nf; ++f) face[f] = !bad_dom[dm->tri_comp[f]];

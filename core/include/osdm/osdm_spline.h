@@ -50,8 +50,10 @@ typedef enum osdm_control_kind {
     OSDM_CONTROL_FIT = 1       /* a moving-least-squares cubic through the nearby vertices, taken at
                                   each control point's knots (its blossom): a fair surface that
                                   approximates the vertices, as Loop's does. Only on components
-                                  without singular points (genus 1, boundaries); components with
-                                  zeros, cones or a pole keep the Greville points */
+                                  without singular points and of Euler characteristic >= 0
+                                  (tori, disks, annuli); the others (zeros, cones, a pole, or a
+                                  boundary carrying negative curvature, where the development
+                                  overlaps itself) keep the Greville points */
 } osdm_control_kind;
 
 typedef struct osdm_spline_options {
