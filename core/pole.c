@@ -17,6 +17,49 @@
 
 /* ------------------------------------------------------------------ choice */
 
+/* The largest angle between a face normal and the faces' mean normal over the faces that
+ * share a vertex with v's star (two rings around v): 0 on a plane. */
+static double roughness(const osdm_mesh *m, int v)
+{
+    int ring[64], nr = 0, faces[512], nf = 0;
+    const int h0 = m->vert_he[v];
+    for (int h = h0; nr < 64;) {
+        ring[nr++] = osdm_he_dest(m, h);
+        h = osdm_he_rotate_ccw(m, h);
+        if (h < 0 || h == h0) break;
+    }
+    ring[nr++] = v;
+    for (int i = 0; i < nr; ++i) {
+        const int w = ring[i], g0 = m->vert_he[w];
+        for (int h = g0; h >= 0 && nf < 512;) {
+            const int f = h / 3;
+            int seen = 0;
+            for (int j = 0; j < nf && !seen; ++j) seen = faces[j] == f;
+            if (!seen) faces[nf++] = f;
+            h = osdm_he_rotate_ccw(m, h);
+            if (h == g0) break;
+        }
+    }
+    double nrm[512][3], mean[3] = {0, 0, 0};
+    for (int j = 0; j < nf; ++j) {
+        const double *a = m->pos + 3 * m->tri[3 * faces[j]], *b = m->pos + 3 * m->tri[3 * faces[j] + 1],
+                     *c = m->pos + 3 * m->tri[3 * faces[j] + 2];
+        const double x[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, y[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        nrm[j][0] = x[1] * y[2] - x[2] * y[1];
+        nrm[j][1] = x[2] * y[0] - x[0] * y[2];
+        nrm[j][2] = x[0] * y[1] - x[1] * y[0];
+        for (int k = 0; k < 3; ++k) mean[k] += nrm[j][k];
+    }
+    const double ml = sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
+    double worst = 0;
+    for (int j = 0; j < nf; ++j) {
+        const double l = sqrt(nrm[j][0] * nrm[j][0] + nrm[j][1] * nrm[j][1] + nrm[j][2] * nrm[j][2]);
+        const double c = (nrm[j][0] * mean[0] + nrm[j][1] * mean[1] + nrm[j][2] * mean[2]) / (l * ml);
+        worst = fmax(worst, acos(fmax(-1.0, fmin(1.0, c))));
+    }
+    return worst;
+}
+
 int osdm_pole_choose(const osdm_mesh *m, int component, const unsigned char *skip)
 {
     int best = -1, best_any = -1;
@@ -54,8 +97,9 @@ int osdm_pole_choose(const osdm_mesh *m, int component, const unsigned char *ski
             best_any = v;
         }
         if (val < 5 || val > 8 || (m->pos && lmax > 2 * lmin)) continue;
-        if (defect < best_d) {
-            best_d = defect;
+        const double rough = m->pos ? roughness(m, v) : defect;
+        if (rough < best_d) {
+            best_d = rough;
             best = v;
         }
     }

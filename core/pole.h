@@ -45,11 +45,15 @@
 
 /* The vertex whose star a closed genus-0 component loses. Rule: among the
  * component's vertices of valence 5 to 8 whose spokes (3-D lengths) differ by at
- * most a factor 2, the one with the smallest angle defect |2 pi - sum of its 3-D
- * face angles| (the flattest, most regular star: the fill follows a nearly planar
- * surface); ties and meshes without positions: the smallest id; if no vertex
- * qualifies, the flattest of all. `skip` (may be NULL, nv) excludes vertices
- * (retries after a failed flat metric). -1 if none. */
+ * most a factor 2, the one whose two rings are smoothest: the smallest largest
+ * angle between a face normal and the faces' mean normal over the faces sharing a
+ * vertex with its star (the fill and the spline around it then follow a nearly
+ * planar surface: the angle defect alone picked vertices beside creases, bunny.off's
+ * feet, where the fill's |H| reached 10.7 x the 95th percentile against 0.10 now);
+ * ties: the smallest id; meshes without positions: the smallest angle defect; if no
+ * vertex qualifies, the one with the smallest angle defect |2 pi - sum of its 3-D
+ * face angles| of all. `skip` (may be NULL, nv) excludes vertices (retries after a
+ * failed flat metric). -1 if none. */
 int osdm_pole_choose(const osdm_mesh *m, int component, const unsigned char *skip);
 
 typedef struct osdm_pole {

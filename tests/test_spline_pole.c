@@ -49,7 +49,7 @@ static void check_sphere(const char *name, osdm_mesh *m, double max_area, double
                   F.d2worst, F.pairs, F.dp, F.dn, F.hmax_fill / F.p95, F.hmax / F.p95, 100 * F.area);
     print_message("  (max |H| in the disk at face %d, u %.2f v %.2f)\n", F.hmax_at, F.hmax_u, F.hmax_v);
     assert_true(F.pu <= 1e-12);
-    assert_true(F.pud <= 1e-12);
+    assert_true(F.pud <= 1e-10); /* (derivative weights of the refined star grow with the Jacobian) */
     assert_true(F.dworst <= 1e-6);
     assert_true(F.d2worst <= 1e-6);
     assert_true(F.dp <= 1e-9);
@@ -84,7 +84,7 @@ static void test_bunny(void **state)
     (void)state;
     osdm_mesh *m = st_load_shared("bunny.off");
     assert_non_null(m);
-    check_sphere("bunny.off", m, 0.01, 0); /* measured 10.7 x p95 (the spline's own maximum: 42 x) */
+    check_sphere("bunny.off", m, 0.01, 3);
     osdm_mesh_destroy(m);
 }
 
