@@ -95,15 +95,17 @@ static double corner_angle(const double *q, int c)
  * as its blossom of degree n at the nx points X (or as its value at x0 when X is NULL): w[q]
  * for each sample, 0 beyond R. 0 where fewer than K + 2 samples lie within R or the normal
  * matrix is not safely definite. */
-static int mls_weights(const double *sxy, int ns, const double x0[2], double R, int n, int K, const double *X, int nx,
-                       double *w)
+static int mls_weights(const double *sxy, int ns, const unsigned char *use, const double x0[2], double R, int n, int K,
+                       const double *X, int nx, double *w)
 {
     double G[FIT_MAX_MONO * FIT_MAX_MONO] = {0}, B[FIT_MAX_MONO * FIT_MAX_PTS];
     int inside = 0;
-    if (ns < 2 * K) return 0;
+    int usable = 0;
+    for (int q = 0; q < ns; ++q) usable += !use || use[q];
+    if (usable < 2 * K) return 0;
     { /* R: a multiple of the distance to the 2K-th nearest sample */
         double d[FIT_MAX_PTS];
-        for (int q = 0; q < ns; ++q) d[q] = hypot(sxy[2 * q] - x0[0], sxy[2 * q + 1] - x0[1]);
+        for (int q = 0; q < ns; ++q) d[q] = use && !use[q] ? INFINITY : hypot(sxy[2 * q] - x0[0], sxy[2 * q + 1] - x0[1]);
         for (int a = 0; a < 2 * K; ++a) { /* partial selection sort */
             int b = a;
             for (int q = a + 1; q < ns; ++q)
@@ -116,7 +118,7 @@ static int mls_weights(const double *sxy, int ns, const double x0[2], double R, 
     }
     for (int q = 0; q < ns; ++q) {
         const double dx = sxy[2 * q] - x0[0], dy = sxy[2 * q + 1] - x0[1], r = hypot(dx, dy) / R;
-        const double wt = r < 1 ? (1 - r) * (1 - r) * (1 - r) * (1 - r) * (4 * r + 1) : 0.0;
+        const double wt = r < 1 && !(use && !use[q]) ? (1 - r) * (1 - r) * (1 - r) * (1 - r) * (4 * r + 1) : 0.0;
         inside += wt > 0;
         if (wt == 0) {
             for (int r0 = 0; r0 < K; ++r0) B[r0 * ns + q] = 0;
@@ -160,23 +162,16 @@ static int mls_weights(const double *sxy, int ns, const double x0[2], double R, 
 static int fit_at(const osdm_mesh *m, const double *sxy, const int *svid, int ns, const double x0[2],
                   const double p0[3], double scale, int n, int K, const double *X, int nx, double *w)
 {
-    if (!m->pos || !p0) return mls_weights(sxy, ns, x0, FIT_RADIUS, n, K, X, nx, w);
-    double sub[2 * FIT_MAX_PTS], wsub[FIT_MAX_PTS];
-    int map[FIT_MAX_PTS], nsub = 0;
+    if (!m->pos || !p0) return mls_weights(sxy, ns, NULL, x0, FIT_RADIUS, n, K, X, nx, w);
+    unsigned char use[FIT_MAX_PTS];
     for (int q = 0; q < ns; ++q) {
         const double *p = m->pos + 3 * (size_t)svid[q];
         const double d3 = sqrt((p[0] - p0[0]) * (p[0] - p0[0]) + (p[1] - p0[1]) * (p[1] - p0[1]) +
                                (p[2] - p0[2]) * (p[2] - p0[2]));
         const double d2 = hypot(sxy[2 * q] - x0[0], sxy[2 * q + 1] - x0[1]);
-        w[q] = 0;
-        if (d3 > scale * (3 * d2 + 0.25)) continue;
-        sub[2 * nsub] = sxy[2 * q];
-        sub[2 * nsub + 1] = sxy[2 * q + 1];
-        map[nsub++] = q;
+        use[q] = d3 <= scale * (3 * d2 + 0.25);
     }
-    if (!mls_weights(sub, nsub, x0, FIT_RADIUS, n, K, X, nx, wsub)) return 0;
-    for (int q = 0; q < nsub; ++q) w[map[q]] = wsub[q];
-    return 1;
+    return mls_weights(sxy, ns, use, x0, FIT_RADIUS, n, K, X, nx, w);
 }
 
 /* The home face of control point key `key` and the key's beta over that face's corners. */
