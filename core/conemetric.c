@@ -7,6 +7,7 @@
 #include "conemetric.h"
 
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -825,6 +826,237 @@ osdm_status osdm_conemetric_split_star(int nv, const double *pos, int nf, const 
     return OSDM_OK;
 }
 
+/* ---- the existence condition around a cone ------------------------------------- */
+
+void osdm_cone_obstruction_free(osdm_cone_obstruction *o)
+{
+    if (!o) return;
+    free(o->edge);
+    o->edge = NULL;
+    o->nedges = 0;
+}
+
+/* Max flow (Dinic) on the bipartite network S -> vertex (cap w_v) -> face (cap oo) -> T (cap 1). */
+typedef struct cm_arc {
+    int to, next, cap;
+} cm_arc;
+
+typedef struct cm_net {
+    cm_arc *arc;
+    int narc, nnode;
+    int *head, *level, *it, *queue, *path;
+} cm_net;
+
+static void net_arc(cm_net *g, int a, int b, int cap)
+{
+    g->arc[g->narc] = (cm_arc){b, g->head[a], cap};
+    g->head[a] = g->narc++;
+    g->arc[g->narc] = (cm_arc){a, g->head[b], 0};
+    g->head[b] = g->narc++;
+}
+
+/* Levels from the source (node 0); returns 1 if the sink (node 1) is reached. */
+static int net_levels(cm_net *g)
+{
+    for (int i = 0; i < g->nnode; ++i) g->level[i] = -1;
+    int qh = 0, qt = 0;
+    g->queue[qt++] = 0;
+    g->level[0] = 0;
+    while (qh < qt) {
+        const int v = g->queue[qh++];
+        for (int a = g->head[v]; a >= 0; a = g->arc[a].next)
+            if (g->arc[a].cap > 0 && g->level[g->arc[a].to] < 0) {
+                g->level[g->arc[a].to] = g->level[v] + 1;
+                g->queue[qt++] = g->arc[a].to;
+            }
+    }
+    return g->level[1] >= 0;
+}
+
+static void net_maxflow(cm_net *g)
+{
+    while (net_levels(g)) {
+        for (int i = 0; i < g->nnode; ++i) g->it[i] = g->head[i];
+        int top = 0; /* g->queue: the nodes of the current path, g->path: its arcs */
+        g->queue[0] = 0;
+        while (top >= 0) {
+            const int v = g->queue[top];
+            if (v == 1) {
+                int b = INT_MAX, first = 0;
+                for (int i = 0; i < top; ++i)
+                    if (g->arc[g->path[i]].cap < b) b = g->arc[g->path[i]].cap, first = i;
+                for (int i = 0; i < top; ++i) {
+                    g->arc[g->path[i]].cap -= b;
+                    g->arc[g->path[i] ^ 1].cap += b;
+                }
+                top = first; /* back to the tail of the first saturated arc */
+                continue;
+            }
+            int a = g->it[v];
+            while (a >= 0 && !(g->arc[a].cap > 0 && g->level[g->arc[a].to] == g->level[v] + 1)) a = g->arc[a].next;
+            g->it[v] = a;
+            if (a < 0) { /* dead end */
+                g->level[v] = -1;
+                --top;
+                continue;
+            }
+            g->path[top] = a;
+            g->queue[++top] = g->arc[a].to;
+        }
+    }
+}
+
+osdm_status osdm_conemetric_cone_slack(int nv, int nf, const int *tri, int cone, int theta_pi, int rings,
+                                       osdm_cone_obstruction *out, osdm_error *err)
+{
+    if (!out) return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "cone slack: no output");
+    memset(out, 0, sizeof *out);
+    if (nv < 1 || nf < 1 || !tri || cone < 0 || cone >= nv || theta_pi < 1 || rings < 1)
+        return osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "cone slack: bad arguments (cone %d, %d rings)", cone, rings);
+    for (int i = 0; i < 3 * nf; ++i)
+        if (tri[i] < 0 || tri[i] >= nv) return osdm_fail(err, OSDM_ERR_INDEX_RANGE, "cone slack: index %d", tri[i]);
+    /* vertex -> faces (CSR) */
+    int *voff = calloc((size_t)nv + 1, sizeof *voff), *vfac = malloc((size_t)3 * nf * sizeof *vfac);
+    int *dist = malloc((size_t)nv * sizeof *dist), *bfs = malloc((size_t)nv * sizeof *bfs);
+    int *node = malloc((size_t)nv * sizeof *node), *fnode = malloc((size_t)nf * sizeof *fnode);
+    unsigned char *in = calloc((size_t)nv, 1), *fin = calloc((size_t)nf, 1);
+    cm_net g;
+    memset(&g, 0, sizeof g);
+    osdm_status st = OSDM_OK;
+    if (!voff || !vfac || !dist || !bfs || !node || !fnode || !in || !fin) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (int i = 0; i < 3 * nf; ++i) voff[tri[i] + 1]++;
+    for (int v = 0; v < nv; ++v) voff[v + 1] += voff[v];
+    for (int i = 0; i < 3 * nf; ++i) vfac[voff[tri[i]]++] = i / 3;
+    for (int v = nv; v > 0; --v) voff[v] = voff[v - 1];
+    voff[0] = 0;
+    if (voff[cone + 1] == voff[cone]) {
+        st = osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "cone slack: vertex %d is in no triangle", cone);
+        goto done;
+    }
+    /* rings around the cone */
+    for (int v = 0; v < nv; ++v) dist[v] = -1;
+    int nb = 0;
+    dist[cone] = 0;
+    bfs[nb++] = cone;
+    for (int q = 0; q < nb; ++q) {
+        const int v = bfs[q];
+        for (int i = voff[v]; i < voff[v + 1]; ++i)
+            for (int k = 0; k < 3; ++k) {
+                const int u = tri[3 * vfac[i] + k];
+                if (dist[u] < 0) {
+                    dist[u] = dist[v] + 1;
+                    bfs[nb++] = u;
+                }
+            }
+    }
+    /* the sink side: ring `rings` and beyond (at least the farthest ring: V1 = the whole component,
+     * slack 0 by Gauss-Bonnet, does not count) */
+    const int far = dist[bfs[nb - 1]] < rings ? dist[bfs[nb - 1]] : rings;
+    int nn = 2, nwt = 0;
+    for (int q = 0; q < nb; ++q) {
+        const int v = bfs[q];
+        node[v] = -1;
+        if (dist[v] >= far) continue;
+        node[v] = nn++;
+        for (int i = voff[v]; i < voff[v + 1]; ++i) fin[vfac[i]] = 1;
+    }
+    if (far < 1) {
+        st = osdm_fail(err, OSDM_ERR_INVALID_ARGUMENT, "cone slack: vertex %d has no neighbours", cone);
+        goto done;
+    }
+    int nfn = 0;
+    for (int t = 0; t < nf; ++t) fnode[t] = fin[t] ? nn + nfn++ : -1;
+    g.nnode = nn + nfn;
+    const int narcs = 2 * (nn - 2 + nfn + 3 * nfn);
+    g.arc = malloc((size_t)narcs * sizeof *g.arc);
+    g.head = malloc((size_t)g.nnode * sizeof *g.head);
+    g.level = malloc((size_t)g.nnode * sizeof *g.level);
+    g.it = malloc((size_t)g.nnode * sizeof *g.it);
+    g.queue = malloc((size_t)g.nnode * sizeof *g.queue);
+    g.path = malloc((size_t)g.nnode * sizeof *g.path);
+    if (!g.arc || !g.head || !g.level || !g.it || !g.queue || !g.path) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (int i = 0; i < g.nnode; ++i) g.head[i] = -1;
+    const int oo = INT_MAX / 4;
+    for (int q = 0; q < nb; ++q) {
+        const int v = bfs[q];
+        if (node[v] < 0) continue;
+        net_arc(&g, 0, node[v], v == cone ? oo : 2);
+        nwt += v == cone ? 0 : 2;
+        for (int i = voff[v]; i < voff[v + 1]; ++i) net_arc(&g, node[v], fnode[vfac[i]], oo);
+    }
+    for (int t = 0; t < nf; ++t)
+        if (fnode[t] >= 0) net_arc(&g, fnode[t], 1, 1);
+    net_maxflow(&g);
+    /* V1: the ball vertices still reached from the source (the smallest minimiser) */
+    net_levels(&g);
+    int size = 0, faces = 0;
+    for (int q = 0; q < nb; ++q) {
+        const int v = bfs[q];
+        in[v] = node[v] >= 0 && g.level[node[v]] >= 0;
+        size += in[v];
+    }
+    memset(fin, 0, (size_t)nf);
+    for (int t = 0; t < nf; ++t) {
+        const int *c = tri + 3 * t;
+        fin[t] = in[c[0]] || in[c[1]] || in[c[2]];
+        faces += fin[t];
+    }
+    out->slack = faces - 2 * (size - 1) - theta_pi;
+    out->set_size = size;
+    out->set_faces = faces;
+    (void)nwt;
+    /* the boundary of F(V1): edges a -> b of its faces with a, b outside V1 whose other face b -> a
+     * (if any) is not in F(V1) */
+    int cap = 0;
+    for (int t = 0; t < nf; ++t)
+        if (fin[t]) cap += 3;
+    out->edge = malloc((size_t)(2 * cap + 2) * sizeof *out->edge);
+    if (!out->edge) {
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
+    }
+    for (int t = 0; t < nf; ++t) {
+        if (!fin[t]) continue;
+        for (int k = 0; k < 3; ++k) {
+            const int a = tri[3 * t + k], b = tri[3 * t + (k + 1) % 3];
+            if (in[a] || in[b]) continue;
+            int across = -1;
+            for (int i = voff[a]; i < voff[a + 1] && across < 0; ++i) {
+                const int *c = tri + 3 * vfac[i];
+                for (int j = 0; j < 3; ++j)
+                    if (c[j] == b && c[(j + 1) % 3] == a) across = vfac[i];
+            }
+            if (across >= 0 && fin[across]) continue;
+            out->edge[2 * out->nedges] = a;
+            out->edge[2 * out->nedges + 1] = b;
+            out->nedges++;
+        }
+    }
+done:
+    free(voff);
+    free(vfac);
+    free(dist);
+    free(bfs);
+    free(node);
+    free(fnode);
+    free(in);
+    free(fin);
+    free(g.arc);
+    free(g.head);
+    free(g.level);
+    free(g.it);
+    free(g.queue);
+    free(g.path);
+    if (st) osdm_cone_obstruction_free(out);
+    return st;
+}
+
 /* ---- the cone-metric atlas ------------------------------------------------------- */
 
 void osdm_cone_report_free(osdm_cone_report *r)
@@ -833,6 +1065,7 @@ void osdm_cone_report_free(osdm_cone_report *r)
     free(r->cone_vertex);
     free(r->cone_angle);
     free(r->cone_component);
+    free(r->edge_length);
     osdm_conemetric_result_free(&r->solve);
     memset(r, 0, sizeof *r);
 }
@@ -977,6 +1210,8 @@ osdm_status osdm_atlas_from_cone_metric(const osdm_mesh *m, const unsigned char 
     for (int i = 0; i < rep->ncones; ++i)
         rep->max_cone_error =
             fmax(rep->max_cone_error, fabs(out->angle_sum[rep->cone_vertex[i]] - rep->cone_angle[i]));
+    rep->edge_length = rep->solve.length; /* kept */
+    rep->solve.length = NULL;
 done:
     osdm_conemetric_result_free(&rep->solve);
     if (st && out) osdm_atlas_free(out);

@@ -169,6 +169,44 @@ osdm_status osdm_conemetric_split_star(int nv, const double *pos, int nf, const 
                                        int *nv_out, double **pos_out, int *nf_out, int **tri_out,
                                        int **parent_out, double **bary_out, osdm_error *err);
 
+/* The existence condition around a cone. Springborn-Schroeder-Pinkall's energy, with the
+ * Bobenko-Pinkall-Springborn extension to degenerate triangles, has a minimum (a flat metric
+ * on this triangulation, possibly with degenerate triangles) iff for every nonempty proper
+ * vertex set V1
+ *     Theta(V1) < pi |F(V1)|,   F(V1) = the faces with a vertex in V1
+ * (letting u -> -oo on V1 drives the angle sum of V1 to pi |F(V1)|; where the condition fails
+ * the energy falls without bound along that direction and u runs off: "flat metric diverges").
+ * Away from a cone it holds on any reasonable mesh (a disk-shaped F(V1) with |B| boundary
+ * vertices has pi |F(V1)| - Theta(V1) = pi (|B| - 2)); a set holding a cone of angle
+ * 2 pi (2g - 1) needs |B| >= 4g - 1 boundary vertices (pi (|B| - 2) - 2 pi (2g - 2)) on every
+ * disk around it, not only on its star: splitting the star's edges raises the valence but not
+ * the rings beyond it. Measured: fertility.off (g = 4) has 14 vertices on ring 2 of the
+ * rule's cone (cone 2700): a set of 19 vertices around the cone after one star split round has
+ * pi |F(V1)| - Theta(V1) = -2 pi, and the solve diverges along it.
+ *
+ * This computes, in units of pi, the smallest slack
+ *     min |F(V1)| - Theta(V1) / pi
+ * over the sets V1 that hold the cone and no vertex `rings` or more edges away from it (at most
+ * its component's farthest ring, so V1 = the whole component, slack 0, never counts), with
+ * Theta = theta_pi pi at the cone and 2 pi elsewhere (a closed component): a minimum cut
+ * (source -> vertex, capacity Theta / pi; vertex -> its faces, unbounded; face -> sink, 1; the
+ * cone on the source side, the far vertices on the sink side; Dinic's max flow). Returns the
+ * smallest minimising set's size and faces, and the boundary edges of F(V1) (the edges a -> b
+ * of its faces with a, b outside V1 whose other face is not in F(V1)): splitting one at its
+ * midpoint raises that set's slack by 1 and no set's slack falls (an edge split adds one
+ * vertex and two faces). Plain arrays as osdm_conemetric_split_star. */
+typedef struct osdm_cone_obstruction {
+    int slack;     /* in units of pi: > 0 is the condition, on the sets examined */
+    int set_size;  /* |V1| of the minimiser */
+    int set_faces; /* |F(V1)| */
+    int nedges;    /* boundary edges of F(V1) */
+    int *edge;     /* 2 nedges: their ends a, b */
+} osdm_cone_obstruction;
+
+osdm_status osdm_conemetric_cone_slack(int nv, int nf, const int *tri, int cone, int theta_pi, int rings,
+                                       osdm_cone_obstruction *out, osdm_error *err);
+void osdm_cone_obstruction_free(osdm_cone_obstruction *o);
+
 /* ---- the cone-metric atlas --------------------------------------------------- */
 
 typedef struct osdm_cone_report {
@@ -179,6 +217,7 @@ typedef struct osdm_cone_report {
     double max_cone_error;  /* max |angle sum - target| at the cones, in the atlas frames */
     int uncovered_components; /* closed genus-0 components left outside the domain */
     osdm_conemetric_result solve; /* the figures of the solve (arrays freed) */
+    double *edge_length;    /* ne: the flat metric's edge lengths (on success; NULL otherwise) */
 } osdm_cone_report;
 
 /* Everything for OSDM_ATLAS_CONE, per component (domain = in_domain, or all faces):

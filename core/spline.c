@@ -249,7 +249,10 @@ static osdm_status grow_atlas(osdm_atlas *a, int nf, int nv, osdm_error *err)
     return OSDM_OK;
 }
 
-#define SPLINE_REFINE_ROUNDS 4
+#define SPLINE_REFINE_ROUNDS 8
+#define SPLINE_CONE_SLACK 2 /* margin of the existence condition around a cone, in units of pi */
+#define SPLINE_CONE_SLACK_RINGS 16 /* the sets examined: within this many rings of the cone */
+#define SPLINE_CONE_SLACK_ROUNDS 16
 #define SPLINE_POLE_STAR_AREA 2e-4 /* a pole's star is refined until at most this share of its component */
 #define SPLINE_POLE_ROUNDS 3
 
@@ -328,6 +331,11 @@ static osdm_status refine_singular(osdm_spline *s, int rounds, osdm_error *err)
     return OSDM_OK;
 }
 
+static double edge_len(const osdm_mesh *m, const osdm_cone_report *rep, int h)
+{
+    return rep->edge_length ? rep->edge_length[m->he_edge[h]] : osdm_mesh_he_length(m, h);
+}
+
 /* The flat cone-metric atlas (conemetric.h) on the components the holomorphic atlas
  * does not cover (all of them when there is none), merged into s->at. A closed genus-0
  * component loses the star of its pole vertex (pole.h), with a free rim. Where the
@@ -376,6 +384,22 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
             for (int i = 0; i < nl / 2; ++i)
                 if (osdm_refinement_split(&s->ref, ln[2 * i], ln[2 * i + 1], err) == -2) return OSDM_ERR_OUT_OF_MEMORY;
         }
+        /* the rings beyond the star: the existence condition (conemetric.h) on every set of
+         * vertices around the cone, with a margin; the boundary edges of the worst set's
+         * faces halved until it holds */
+        for (int r = 0; r < SPLINE_CONE_SLACK_ROUNDS && !st; ++r) {
+            osdm_cone_obstruction ob;
+            if ((st = osdm_conemetric_cone_slack(s->ref.nv, s->ref.nf, s->ref.tri, v, 2 * (2 * g - 1),
+                                                 SPLINE_CONE_SLACK_RINGS, &ob, err)))
+                return st;
+            for (int i = 0; ob.slack < SPLINE_CONE_SLACK && i < ob.nedges; ++i)
+                if (osdm_refinement_split(&s->ref, ob.edge[2 * i], ob.edge[2 * i + 1], err) == -2)
+                    st = OSDM_ERR_OUT_OF_MEMORY;
+            const int done = ob.slack >= SPLINE_CONE_SLACK || ob.nedges == 0;
+            osdm_cone_obstruction_free(&ob);
+            if (done) break;
+        }
+        if (st) return st;
     }
     if (s->ref.nf > m0->nf && (st = osdm_refinement_mesh(&s->ref, &rm, err))) return st;
     for (int round = 0;; ++round) {
@@ -402,9 +426,11 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
         int nsplit = 0;
         for (int t = 0; t < m->nf && round < SPLINE_REFINE_ROUNDS && !st; ++t) {
             if (!ca.in_domain[t] || !ca.flipped[t]) continue;
+            /* the edge that is too long in the flat metric (the longest 3-D edge when the flat
+             * lengths are missing) */
             int best = 0;
             for (int k = 1; k < 3; ++k)
-                if (osdm_mesh_he_length(m, 3 * t + k) > osdm_mesh_he_length(m, 3 * t + best)) best = k;
+                if (edge_len(m, &rep, 3 * t + k) > edge_len(m, &rep, 3 * t + best)) best = k;
             const int r = osdm_refinement_split(&s->ref, m->tri[3 * t + best], m->tri[3 * t + (best + 1) % 3], err);
             if (r == -2) st = OSDM_ERR_OUT_OF_MEMORY;
             nsplit += r >= 0;
