@@ -19,7 +19,7 @@
 #define CM_PI 3.14159265358979323846
 #define CM_MAX_HALVINGS 60
 #define CM_ARMIJO 1e-4
-#define CM_DEGEN_COT 1.0 /* Hessian weight stand-in of a degenerate triangle's edges */
+#define CM_DEGEN_COT 0.1 /* Hessian weight stand-in of a degenerate triangle's edges */
 #define CM_MAX_STEP 2.0  /* largest change of any u_i in one Newton step */
 #define CM_NOISE 1e4      /* energy decreases below CM_NOISE ulps of sum |E_t| are judged by the gradient */
 #define CM_MAX_U 30.0    /* |u_i - u_initial_i| beyond this (lengths scaled by e^30): diverging */
@@ -1066,6 +1066,7 @@ void osdm_cone_report_free(osdm_cone_report *r)
     free(r->cone_angle);
     free(r->cone_component);
     free(r->edge_length);
+    free(r->u);
     osdm_conemetric_result_free(&r->solve);
     memset(r, 0, sizeof *r);
 }
@@ -1130,7 +1131,7 @@ osdm_status osdm_atlas_from_cone_metric(const osdm_mesh *m, const unsigned char 
     const int nv = m->nv, nf = m->nf, nc = m->ncomp;
     unsigned char *dom = malloc((size_t)nf + 1), *open = calloc((size_t)nc + 1, 1);
     int *order = calloc((size_t)nv + 1, sizeof *order);
-    double *target = malloc((size_t)(nv + 1) * sizeof *target);
+    double *target = malloc((size_t)(nv + 1) * sizeof *target), *uinit = NULL;
     rep->cone_vertex = malloc((size_t)(nc + 1) * sizeof *rep->cone_vertex);
     rep->cone_angle = malloc((size_t)(nc + 1) * sizeof *rep->cone_angle);
     rep->cone_component = malloc((size_t)(nc + 1) * sizeof *rep->cone_component);
@@ -1199,6 +1200,14 @@ osdm_status osdm_atlas_from_cone_metric(const osdm_mesh *m, const unsigned char 
     so.target = target;
     so.u_initial = NULL;
     so.in_domain = dom;
+    if (opt && opt->u_initial) { /* a warm start for the free vertices; the fixed ones stay at u = 0 */
+        if (!(uinit = malloc((size_t)(nv + 1) * sizeof *uinit))) {
+            st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+            goto done;
+        }
+        for (int v = 0; v < nv; ++v) uinit[v] = isnan(target[v]) ? 0 : opt->u_initial[v];
+        so.u_initial = uinit;
+    }
     if ((st = osdm_conemetric_solve(m, NULL, &so, &rep->solve, err))) goto done;
     if (rep->solve.degenerate_faces > 0 && !(opt && opt->allow_degenerate)) {
         st = osdm_fail(err, OSDM_ERR_NUMERICAL,
@@ -1212,7 +1221,10 @@ osdm_status osdm_atlas_from_cone_metric(const osdm_mesh *m, const unsigned char 
             fmax(rep->max_cone_error, fabs(out->angle_sum[rep->cone_vertex[i]] - rep->cone_angle[i]));
     rep->edge_length = rep->solve.length; /* kept */
     rep->solve.length = NULL;
+    rep->u = rep->solve.u;
+    rep->solve.u = NULL;
 done:
+    free(uinit);
     osdm_conemetric_result_free(&rep->solve);
     if (st && out) osdm_atlas_free(out);
     free(dom);

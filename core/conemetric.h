@@ -218,6 +218,7 @@ typedef struct osdm_cone_report {
     int uncovered_components; /* closed genus-0 components left outside the domain */
     osdm_conemetric_result solve; /* the figures of the solve (arrays freed) */
     double *edge_length;    /* ne: the flat metric's edge lengths (on success; NULL otherwise) */
+    double *u;              /* nv: its log scale factors (on success; NULL otherwise) */
 } osdm_cone_report;
 
 /* Everything for OSDM_ATLAS_CONE, per component (domain = in_domain, or all faces):
@@ -234,7 +235,9 @@ typedef struct osdm_cone_report {
  * each cone, 0 elsewhere). Degenerate faces after convergence give
  * OSDM_ERR_NUMERICAL ("flat metric: triangle inequality fails at face N after
  * convergence"), unless opt->allow_degenerate. opt may be NULL (tolerance
- * 1e-10, 200 steps; its target, u_initial and in_domain are ignored). report
+ * 1e-10, 200 steps; its target and in_domain are ignored, its u_initial, when given, is
+ * the start of the free vertices: a warm start, e.g. the last solve's u carried over a
+ * refinement; the domain-boundary vertices keep u = 0 whatever it says). report
  * may be NULL; otherwise free it with osdm_cone_report_free (also after a
  * failure). Measured (conemetric tests and by hand): torus.off, knot.obj,
  * rocker_arm.off, face.off and spot.obj without a vertex star work as they

@@ -250,6 +250,7 @@ static osdm_status grow_atlas(osdm_atlas *a, int nf, int nv, osdm_error *err)
 }
 
 #define SPLINE_REFINE_ROUNDS 8
+#define SPLINE_ROUGH_TOLERANCE 1e-6 /* of the solves between refinements */
 #define SPLINE_CONE_SLACK 2 /* margin of the existence condition around a cone, in units of pi */
 #define SPLINE_CONE_SLACK_RINGS 16 /* the sets examined: within this many rings of the cone */
 #define SPLINE_CONE_SLACK_ROUNDS 16
@@ -402,10 +403,15 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
         if (st) return st;
     }
     if (s->ref.nf > m0->nf && (st = osdm_refinement_mesh(&s->ref, &rm, err))) return st;
+    double *uwarm = NULL;
+    int nref = 0, rough = 0, steps = 0;
     for (int round = 0;; ++round) {
         const osdm_mesh *m = rm ? rm : m0;
         unsigned char *dom = malloc((size_t)m->nf + 1);
-        if (!dom) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        if (!dom) {
+            free(uwarm);
+            return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        }
         for (int t = 0; t < m->nf; ++t) dom[t] = !(have_holo && t < m0->nf && s->at.in_domain[t]);
         for (int i = 0; i < s->npoles; ++i) {
             const int v = s->pole_vertex[i];
@@ -419,12 +425,15 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
         osdm_conemetric_options_default(&co);
         co.free_cut_boundary = 1;
         co.allow_degenerate = 1;
+        co.u_initial = uwarm;
+        if (rough) co.tolerance = SPLINE_ROUGH_TOLERANCE;
         st = osdm_atlas_from_cone_metric(m, dom, &co, &ca, &rep, err);
+        steps += rep.solve.iterations;
         free(dom);
         if (st) break;
         /* what to refine: degenerate faces, boundary vertices with too small an outer angle */
         int nsplit = 0;
-        for (int t = 0; t < m->nf && round < SPLINE_REFINE_ROUNDS && !st; ++t) {
+        for (int t = 0; t < m->nf && nref < SPLINE_REFINE_ROUNDS && !st; ++t) {
             if (!ca.in_domain[t] || !ca.flipped[t]) continue;
             /* the edge that is too long in the flat metric (the longest 3-D edge when the flat
              * lengths are missing) */
@@ -435,7 +444,7 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
             if (r == -2) st = OSDM_ERR_OUT_OF_MEMORY;
             nsplit += r >= 0;
         }
-        for (int l = 0; l < m->nloops && !st && round < SPLINE_REFINE_ROUNDS; ++l)
+        for (int l = 0; l < m->nloops && !st && nref < SPLINE_REFINE_ROUNDS; ++l)
             for (int i = m->loop_offset[l]; i < m->loop_offset[l + 1]; ++i) {
                 const int h = m->loop_he[i], v = m->tri[h];
                 if (!ca.in_domain[h / 3] || 2 * SPLINE_PI - ca.angle_sum[v] >= OSDM_PHANTOM_MIN_ANGLE) continue;
@@ -446,13 +455,32 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
                 if (r1 == -2 || r2 == -2) st = OSDM_ERR_OUT_OF_MEMORY;
                 nsplit += (r1 >= 0) + (r2 >= 0);
             }
-        if (st || nsplit == 0) break;
+        if (st || (nsplit == 0 && !rough)) break;
+        /* after a refinement the next solves stop at SPLINE_ROUGH_TOLERANCE (enough to tell
+         * the degenerate faces) until one needs no refinement: that one is solved again to
+         * the full tolerance */
+        nref += nsplit > 0;
+        rough = nsplit > 0;
+        /* the next solve starts from this one's u, a new vertex at the mean of its edge's ends */
+        double *uw = rep.u ? realloc(uwarm, sizeof(double) * (size_t)s->ref.nv) : NULL;
+        if (uw) {
+            uwarm = uw;
+            for (int v = 0; v < s->ref.nv; ++v)
+                uwarm[v] = v < m->nv ? rep.u[v]
+                                     : 0.5 * (uwarm[s->ref.vedge[2 * (v - s->ref.nv_in)]] +
+                                              uwarm[s->ref.vedge[2 * (v - s->ref.nv_in) + 1]]);
+        } else {
+            free(uwarm); /* (out of memory: a cold start) */
+            uwarm = NULL;
+        }
         osdm_atlas_free(&ca);
         osdm_cone_report_free(&rep);
+        if (nsplit == 0) continue; /* the same mesh, to the full tolerance */
         osdm_mesh_destroy(rm);
         rm = NULL;
         if ((st = osdm_refinement_mesh(&s->ref, &rm, err))) break;
     }
+    free(uwarm);
     s->rm = rm;
     if (st == OSDM_ERR_TOPOLOGY) { /* nothing left to cover */
         osdm_cone_report_free(&rep);
@@ -467,7 +495,7 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
                        rep.solve.first_degenerate, rep.solve.degenerate_faces, SPLINE_REFINE_ROUNDS);
     if (!st) {
         s->info.cone_metric_residual = rep.solve.residual;
-        s->info.cone_metric_iterations = rep.solve.iterations;
+        s->info.cone_metric_iterations = steps; /* all the solves' */
         s->info.cone_angle_error = rep.max_cone_error;
         s->cones = calloc((size_t)(rep.ncones + s->npoles) + 1, sizeof *s->cones);
         if (!s->cones) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
