@@ -19,10 +19,13 @@
  *
  * Newton's method: H d = -g over the free vertices (CHOLMOD through solver.h,
  * simplicial LL' with its pivot checks), H the cotangent Laplacian except that
- * the edges of a degenerate triangle get the stand-in weight 1/2 instead of 0
- * (a positive definite modification: d stays a descent direction where whole
- * stars are degenerate; the true Hessian is used wherever no triangle is
- * degenerate, so convergence is quadratic there). If the factorisation is
+ * the edges of a degenerate triangle get the stand-in weight 0.05 (cotangent
+ * 0.1) instead of 0 (a positive definite modification: d stays a descent
+ * direction where whole stars are degenerate; the true Hessian is used wherever
+ * no triangle is degenerate, so convergence is quadratic there). Measured on
+ * fertility.off's 14 pi cone (59 degenerate faces at the minimum): with the
+ * weight 1/2 the tail converged linearly, residual x 0.86 a step, 173 steps;
+ * with 0.05, 41 steps (eight.off's 6 pi cone: 12 -> 9). If the factorisation is
  * refused anyway, the step is retried with a diagonal shift 1e-12, 1e-10, ...
  * times the largest diagonal entry (counted in `shifted_steps`). The step is
  * capped so that no u_i changes by more than 2 in one step (a full step into
@@ -38,10 +41,11 @@
  * At most 60 halvings; then OSDM_ERR_NUMERICAL. Converged when max_i |angle sum_i -
  * Theta_i| over free vertices is <= tolerance; the reported residual also
  * counts the pinned vertices against their own targets (Gauss-Bonnet makes
- * them agree to roundoff). Divergence: with cone angles the triangulation
- * cannot hold (degenerate triangles around a cone make E unbounded below),
- * u runs off; the solve stops with OSDM_ERR_NUMERICAL ("flat metric
- * diverges: ...") once some |u_i - u_initial_i| exceeds 30.
+ * them agree to roundoff). Divergence: where the targets fail the existence
+ * condition on this triangulation (see osdm_conemetric_cone_slack: E is then
+ * unbounded below, linearly, along -1 on some vertex set around a cone) u runs
+ * off; the solve stops with OSDM_ERR_NUMERICAL ("flat metric diverges: ...")
+ * once some |u_i - u_initial_i| exceeds 30.
  *
  * Free, fixed and excluded. A vertex whose target is NaN is fixed (Dirichlet:
  * u_i = u_initial[i], or 0). Faces with in_domain[t] == 0 are removed from the
@@ -151,9 +155,11 @@ int osdm_conemetric_choose_cone(const osdm_mesh *m, int component, const unsigne
  * at the cone of at most pi / 2. Measured: eight.off (g = 2, valence 8) and 3holes.off
  * (g = 3, valence 10) need r = 1 and then solve with no degenerate triangle, while a
  * second round leaves 3 and 7 degenerate triangles (the halved faces next to the star get
- * too thin); fertility.off (g = 4, valence 9, r = 2) still diverges: a 14 pi cone needs
- * the rings around it graded too (radii ratio about 2^(1/7)), which splitting alone does
- * not give. Returns -1 for genus < 2 or valence < 1. */
+ * too thin); fertility.off (g = 4, valence 9, r = 2) still diverges after it: the star's
+ * valence is not the only condition, every vertex set around the cone needs enough
+ * boundary (osdm_conemetric_cone_slack), and ring 2 of its cone has 14 vertices, one
+ * short of 4g - 1 = 15, which star splits do not change. Returns -1 for genus < 2 or
+ * valence < 1. */
 int osdm_conemetric_split_rounds(int valence, int genus);
 
 /* Raises vertex p's valence by splitting, `rounds` times, every edge opposite
@@ -244,7 +250,10 @@ typedef struct osdm_cone_report {
  * are; eight.off and 3holes.off need osdm_conemetric_split_star around the
  * cone first (eight.off as it is converges with 3 degenerate faces in the
  * cone's star; 3holes.off has no vertex of valence 11), fertility.off diverges
- * even then; eight.hole.off (u = 0 on its 6-vertex hole, which must take all
+ * even then (the existence condition fails on ring 2, slack -2 pi; with the
+ * 12 edges osdm_conemetric_cone_slack names halved, slack 2 pi, it converges
+ * with 55 degenerate faces, which the spline refines away, spline.c);
+ * eight.hole.off (u = 0 on its 6-vertex hole, which must take all
  * the curvature) and bunny.off / decimated-knight.off without the star of
  * vertex 0 / 123 converge with 1, 4 and 4 degenerate faces (steep scale factors
  * next to a small rim, near-degenerate input faces). */

@@ -251,9 +251,12 @@ static osdm_status grow_atlas(osdm_atlas *a, int nf, int nv, osdm_error *err)
 
 #define SPLINE_REFINE_ROUNDS 8
 #define SPLINE_ROUGH_TOLERANCE 1e-6 /* of the solves between refinements */
-#define SPLINE_CONE_SLACK 2 /* margin of the existence condition around a cone, in units of pi */
+/* Margin of the existence condition around a cone, in units of pi (conemetric.h). At most 2:
+ * a set V1 = all but one vertex x has slack Theta(x) / pi - 0 = 2, so no margin above 2 can be
+ * had on a small component. */
+#define SPLINE_CONE_SLACK 2
 #define SPLINE_CONE_SLACK_RINGS 16 /* the sets examined: within this many rings of the cone */
-#define SPLINE_CONE_SLACK_ROUNDS 16
+#define SPLINE_CONE_SLACK_ROUNDS 16 /* of boundary edge splits */
 #define SPLINE_POLE_STAR_AREA 2e-4 /* a pole's star is refined until at most this share of its component */
 #define SPLINE_POLE_ROUNDS 3
 
@@ -339,11 +342,20 @@ static double edge_len(const osdm_mesh *m, const osdm_cone_report *rep, int h)
 
 /* The flat cone-metric atlas (conemetric.h) on the components the holomorphic atlas
  * does not cover (all of them when there is none), merged into s->at. A closed genus-0
- * component loses the star of its pole vertex (pole.h), with a free rim. Where the
- * flat metric's triangle inequality fails on a few faces, or a boundary vertex's angle
- * leaves no room for the phantom strip, the domain is refined there (refine.h: the
- * longest 3-D edge of each such face, the boundary edges at each such vertex) and the
- * metric solved again, up to SPLINE_REFINE_ROUNDS times. */
+ * component loses the star of its pole vertex (pole.h), with a free rim. A closed
+ * genus g >= 2 component gets one cone of 2 pi (2g - 1): its star split until the
+ * valence suffices (osdm_conemetric_split_rounds), then the existence condition around
+ * it restored (osdm_conemetric_cone_slack: the boundary edges of the worst vertex set's
+ * faces halved until its slack is SPLINE_CONE_SLACK; fertility.off: 12 edges, one
+ * round). Where the flat metric's triangle inequality fails on a few faces, or a
+ * boundary vertex's angle leaves no room for the phantom strip, the domain is refined
+ * there (refine.h: each such face's longest edge in the flat metric, the boundary edges
+ * at each such vertex) and the metric solved again, up to SPLINE_REFINE_ROUNDS times;
+ * those solves start from the last u and stop at SPLINE_ROUGH_TOLERANCE until one
+ * needs no refinement, which is solved again to the full tolerance. Measured on
+ * fertility.off: 59, 32, 23, 20, 8, 2, 1, 0 degenerate faces over 7 refinements (+290
+ * faces); its 14 pi cone needs them all (the longest 3-D edge, the rule before, gives
+ * the same there; the flat one is the edge that breaks the triangle inequality). */
 static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err)
 {
     const osdm_mesh *m0 = s->m;

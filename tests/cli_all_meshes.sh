@@ -5,8 +5,8 @@
 # with the input's Euler characteristic and, for open inputs, boundary loops made of
 # closed curves (every boundary vertex on exactly two boundary edges), and `osdm compare`
 # runs on the small open and genus-0 ones (where the build has it). Then the single cone of genus >= 2 with
-# --atlas cone (eight.off: one singular point of angle 6 pi) and its documented failure
-# on fertility.off (the flat metric diverges).
+# --atlas cone (eight.off: one singular point of angle 6 pi; fertility.off: 14 pi, every
+# face evaluable, its tessellation closed with Euler characteristic -6).
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
 OSDM=$1
 MESHES=$2
@@ -76,7 +76,18 @@ tr -d ' \t\n' <"$T/info" | grep -q '"singular_points":\[{"vertex":[0-9]*,"order"
 err=$(num cone_angle_error "$T/info")
 awk -v e="$err" 'BEGIN { exit !(e < 1e-8) }' || fail "eight --atlas cone: cone angle error $err"
 [ "$(num patches "$T/info")" = "$(num faces "$T/info")" ] || fail "eight --atlas cone: faces not evaluable"
-"$OSDM" info "$MESHES/fertility.off" --atlas cone >"$T/out" 2>"$T/err"
-[ $? -eq 3 ] || fail "fertility --atlas cone: exit 3 (numerical) expected"
-grep -q 'diverges' "$T/err" || fail "fertility --atlas cone: message $(cat "$T/err")"
+# fertility.off (genus 4): one cone of 14 pi, every face evaluable, a closed tessellation
+"$OSDM" info "$MESHES/fertility.off" --atlas cone --json --no-timings >"$T/info" 2>"$T/err" ||
+    fail "fertility --atlas cone: $(cat "$T/err")"
+tr -d ' \t\n' <"$T/info" |
+    grep -q '"singular_points":\[{"vertex":[0-9]*,"order":6,"cone_angle":43.98229715025[0-9]*,"component":0,"position":\[[^]]*\]}\]' ||
+    fail "fertility --atlas cone: exactly one singular point, of order 6 and angle 14 pi, expected"
+err=$(num cone_angle_error "$T/info")
+awk -v e="$err" 'BEGIN { exit !(e < 1e-8) }' || fail "fertility --atlas cone: cone angle error $err"
+[ "$(num patches "$T/info")" = "$(num faces "$T/info")" ] || fail "fertility --atlas cone: faces not evaluable"
+[ -n "$(num singular_area_fraction "$T/info")" ] || fail "fertility --atlas cone: no singular_area_fraction"
+"$OSDM" tessellate "$MESHES/fertility.off" --atlas cone --rate 2 -o "$T/t.obj" 2>"$T/err" ||
+    fail "tessellate fertility --atlas cone: $(cat "$T/err")"
+s=$(surface "$T/t.obj") || fail "tessellate fertility --atlas cone: $s"
+[ "$s" = "-6 0" ] || fail "tessellate fertility --atlas cone: Euler characteristic and boundary edges $s, -6 0 expected"
 exit 0

@@ -2,7 +2,8 @@
  * (osdm_atlas_from_metric, core/atlas.h): the Lobachevsky function, energy
  * gradient and Hessian against finite differences (also across degenerate
  * triangles), flat tori, one cone 2 pi (2g - 1) on the genus 2, 3 and 4 shared
- * meshes (3 and 4 after osdm_conemetric_split_star), Dirichlet boundaries and
+ * meshes (3 and 4 after osdm_conemetric_split_star; 4 after the existence condition
+ * osdm_conemetric_cone_slack is restored too), Dirichlet boundaries and
  * removed regions, Gauss-Bonnet refusal, the non-convergence error, frames and
  * transitions of the atlas, and osdm_atlas_from_cone_metric.
  *
@@ -24,6 +25,7 @@
 #include "conemetric.h"
 #include "forms.h"
 #include "osdm/osdm_io.h"
+#include "refine.h"
 #include "test_meshes.h"
 
 #define PI 3.14159265358979323846
@@ -394,8 +396,11 @@ static void test_one_cone_eight(void **s)
 
 /* Genus 3 and 4: no vertex has the valence 4g - 1 that a 2 pi (2g - 1) cone needs (refused, naming
  * it). 3holes: one round of osdm_conemetric_split_star around the rule's vertex, then one cone to 1e-8.
- * fertility (14 pi): the split star is not enough (see osdm_conemetric_split_rounds); the solve stops
- * with the documented divergence error instead of looping. */
+ * fertility (14 pi): the split star is not enough; the solve stops with the documented divergence
+ * error instead of looping. The cause (osdm_conemetric_cone_slack): a set of vertices around the cone
+ * with Theta(V1) > pi |F(V1)| (14 vertices on ring 2); the remedy: the boundary edges of that set's
+ * faces halved until the slack is >= 2, then the solve converges (degenerate faces left for the
+ * spline's refinement, see test_spline_cone). */
 static void test_one_cone_split(void **s)
 {
     (void)s;
@@ -422,17 +427,54 @@ static void test_one_cone_split(void **s)
         print_message("%-16s split (valence %d -> %d): %s; %d Newton steps, residual %.3g, cone error %.3g, %.3f s\n",
                       names[i], val, val2, st ? err.message : "ok", rep.solve.iterations, rep.solve.residual,
                       rep.max_cone_error, rep.solve.seconds);
+        osdm_cone_obstruction ob;
+        assert_int_equal(osdm_conemetric_cone_slack(m2->nv, m2->nf, m2->tri, p, 2 * (2 * g - 1), 16, &ob, &err),
+                         OSDM_OK);
+        print_message("%-16s split: existence slack %d pi (worst set: %d vertices, %d faces, %d boundary edges)\n",
+                      names[i], ob.slack, ob.set_size, ob.set_faces, ob.nedges);
         if (g == 3) {
             assert_int_equal(st, OSDM_OK);
             assert_int_equal(rep.cone_vertex[0], p);
             check_one_cone(m2, &a, &rep, g);
             osdm_atlas_free(&a);
+            assert_true(ob.slack > 0);
         } else {
             assert_int_equal(st, OSDM_ERR_NUMERICAL);
             assert_non_null(strstr(err.message, "flat metric diverges"));
             assert_true(rep.solve.iterations < 200);
             assert_null(a.corner);
+            assert_true(ob.slack <= 0);
+            assert_true(ob.nedges > 0);
+            /* the remedy */
+            osdm_refinement r;
+            assert_int_equal(osdm_refinement_init(m2, &r, &err), OSDM_OK);
+            int rounds = 0, splits = 0;
+            while (ob.slack < 2) {
+                assert_true(++rounds <= 16);
+                for (int e = 0; e < ob.nedges; ++e) splits += osdm_refinement_split(&r, ob.edge[2 * e], ob.edge[2 * e + 1], &err) >= 0;
+                osdm_cone_obstruction_free(&ob);
+                assert_int_equal(osdm_conemetric_cone_slack(r.nv, r.nf, r.tri, p, 2 * (2 * g - 1), 16, &ob, &err),
+                                 OSDM_OK);
+            }
+            osdm_mesh *m3 = NULL;
+            assert_int_equal(osdm_refinement_mesh(&r, &m3, &err), OSDM_OK);
+            osdm_refinement_free(&r);
+            osdm_cone_report_free(&rep);
+            osdm_conemetric_options o;
+            osdm_conemetric_options_default(&o);
+            o.allow_degenerate = 1;
+            st = osdm_atlas_from_cone_metric(m3, NULL, &o, &a, &rep, &err);
+            print_message("%-16s %d edges halved in %d rounds: slack %d pi; %s; %d Newton steps, residual %.3g, %d "
+                          "degenerate faces, %.3f s\n",
+                          names[i], splits, rounds, ob.slack, st ? err.message : "ok", rep.solve.iterations,
+                          rep.solve.residual, rep.solve.degenerate_faces, rep.solve.seconds);
+            assert_int_equal(st, OSDM_OK);
+            assert_true(rep.solve.residual <= 1e-10);
+            assert_int_equal(rep.cone_vertex[0], p);
+            osdm_atlas_free(&a);
+            osdm_mesh_destroy(m3);
         }
+        osdm_cone_obstruction_free(&ob);
         osdm_cone_report_free(&rep);
         osdm_mesh_destroy(m2);
         osdm_mesh_destroy(m);
