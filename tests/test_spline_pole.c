@@ -49,7 +49,10 @@ static void check_sphere(const char *name, osdm_mesh *m, double max_area, double
                   F.d2worst, F.pairs, F.dp, F.dn, F.hmax_fill / F.p95, F.hmax / F.p95, 100 * F.area);
     print_message("  (max |H| in the disk at face %d, u %.2f v %.2f)\n", F.hmax_at, F.hmax_u, F.hmax_v);
     assert_true(F.pu <= 1e-12);
-    assert_true(F.pud <= 1e-12);
+    /* (derivative weights of the refined faces carry the Jacobians, as in test_spline_refined; measured
+     * on bunny: 6e-13 to 1e-11 depending on where within its tolerance the flat metric's Newton path
+     * stops, i.e. roundoff) */
+    assert_true(F.pud <= 1e-10);
     assert_true(F.dworst <= 1e-6);
     assert_true(F.d2worst <= 1e-6);
     assert_true(F.dp <= 1e-9);
