@@ -19,10 +19,13 @@
  *
  * Newton's method: H d = -g over the free vertices (CHOLMOD through solver.h,
  * simplicial LL' with its pivot checks), H the cotangent Laplacian except that
- * the edges of a degenerate triangle get the stand-in weight 1/2 instead of 0
- * (a positive definite modification: d stays a descent direction where whole
- * stars are degenerate; the true Hessian is used wherever no triangle is
- * degenerate, so convergence is quadratic there). If the factorisation is
+ * the edges of a degenerate triangle get the stand-in weight 0.05 (cotangent
+ * 0.1) instead of 0 (a positive definite modification: d stays a descent
+ * direction where whole stars are degenerate; the true Hessian is used wherever
+ * no triangle is degenerate, so convergence is quadratic there). Measured on
+ * fertility.off's 14 pi cone (59 degenerate faces at the minimum): with the
+ * weight 1/2 the tail converged linearly, residual x 0.86 a step, 173 steps;
+ * with 0.05, 41 steps (eight.off's 6 pi cone: 12 -> 9). If the factorisation is
  * refused anyway, the step is retried with a diagonal shift 1e-12, 1e-10, ...
  * times the largest diagonal entry (counted in `shifted_steps`). The step is
  * capped so that no u_i changes by more than 2 in one step (a full step into
@@ -38,10 +41,11 @@
  * At most 60 halvings; then OSDM_ERR_NUMERICAL. Converged when max_i |angle sum_i -
  * Theta_i| over free vertices is <= tolerance; the reported residual also
  * counts the pinned vertices against their own targets (Gauss-Bonnet makes
- * them agree to roundoff). Divergence: with cone angles the triangulation
- * cannot hold (degenerate triangles around a cone make E unbounded below),
- * u runs off; the solve stops with OSDM_ERR_NUMERICAL ("flat metric
- * diverges: ...") once some |u_i - u_initial_i| exceeds 30.
+ * them agree to roundoff). Divergence: where the targets fail the existence
+ * condition on this triangulation (see osdm_conemetric_cone_slack: E is then
+ * unbounded below, linearly, along -1 on some vertex set around a cone) u runs
+ * off; the solve stops with OSDM_ERR_NUMERICAL ("flat metric diverges: ...")
+ * once some |u_i - u_initial_i| exceeds 30.
  *
  * Free, fixed and excluded. A vertex whose target is NaN is fixed (Dirichlet:
  * u_i = u_initial[i], or 0). Faces with in_domain[t] == 0 are removed from the
@@ -151,9 +155,11 @@ int osdm_conemetric_choose_cone(const osdm_mesh *m, int component, const unsigne
  * at the cone of at most pi / 2. Measured: eight.off (g = 2, valence 8) and 3holes.off
  * (g = 3, valence 10) need r = 1 and then solve with no degenerate triangle, while a
  * second round leaves 3 and 7 degenerate triangles (the halved faces next to the star get
- * too thin); fertility.off (g = 4, valence 9, r = 2) still diverges: a 14 pi cone needs
- * the rings around it graded too (radii ratio about 2^(1/7)), which splitting alone does
- * not give. Returns -1 for genus < 2 or valence < 1. */
+ * too thin); fertility.off (g = 4, valence 9, r = 2) still diverges after it: the star's
+ * valence is not the only condition, every vertex set around the cone needs enough
+ * boundary (osdm_conemetric_cone_slack), and ring 2 of its cone has 14 vertices, one
+ * short of 4g - 1 = 15, which star splits do not change. Returns -1 for genus < 2 or
+ * valence < 1. */
 int osdm_conemetric_split_rounds(int valence, int genus);
 
 /* Raises vertex p's valence by splitting, `rounds` times, every edge opposite
@@ -169,6 +175,44 @@ osdm_status osdm_conemetric_split_star(int nv, const double *pos, int nf, const 
                                        int *nv_out, double **pos_out, int *nf_out, int **tri_out,
                                        int **parent_out, double **bary_out, osdm_error *err);
 
+/* The existence condition around a cone. Springborn-Schroeder-Pinkall's energy, with the
+ * Bobenko-Pinkall-Springborn extension to degenerate triangles, has a minimum (a flat metric
+ * on this triangulation, possibly with degenerate triangles) iff for every nonempty proper
+ * vertex set V1
+ *     Theta(V1) < pi |F(V1)|,   F(V1) = the faces with a vertex in V1
+ * (letting u -> -oo on V1 drives the angle sum of V1 to pi |F(V1)|; where the condition fails
+ * the energy falls without bound along that direction and u runs off: "flat metric diverges").
+ * Away from a cone it holds on any reasonable mesh (a disk-shaped F(V1) with |B| boundary
+ * vertices has pi |F(V1)| - Theta(V1) = pi (|B| - 2)); a set holding a cone of angle
+ * 2 pi (2g - 1) needs |B| >= 4g - 1 boundary vertices (pi (|B| - 2) - 2 pi (2g - 2)) on every
+ * disk around it, not only on its star: splitting the star's edges raises the valence but not
+ * the rings beyond it. Measured: fertility.off (g = 4) has 14 vertices on ring 2 of the
+ * rule's cone (cone 2700): a set of 19 vertices around the cone after one star split round has
+ * pi |F(V1)| - Theta(V1) = -2 pi, and the solve diverges along it.
+ *
+ * This computes, in units of pi, the smallest slack
+ *     min |F(V1)| - Theta(V1) / pi
+ * over the sets V1 that hold the cone and no vertex `rings` or more edges away from it (at most
+ * its component's farthest ring, so V1 = the whole component, slack 0, never counts), with
+ * Theta = theta_pi pi at the cone and 2 pi elsewhere (a closed component): a minimum cut
+ * (source -> vertex, capacity Theta / pi; vertex -> its faces, unbounded; face -> sink, 1; the
+ * cone on the source side, the far vertices on the sink side; Dinic's max flow). Returns the
+ * smallest minimising set's size and faces, and the boundary edges of F(V1) (the edges a -> b
+ * of its faces with a, b outside V1 whose other face is not in F(V1)): splitting one at its
+ * midpoint raises that set's slack by 1 and no set's slack falls (an edge split adds one
+ * vertex and two faces). Plain arrays as osdm_conemetric_split_star. */
+typedef struct osdm_cone_obstruction {
+    int slack;     /* in units of pi: > 0 is the condition, on the sets examined */
+    int set_size;  /* |V1| of the minimiser */
+    int set_faces; /* |F(V1)| */
+    int nedges;    /* boundary edges of F(V1) */
+    int *edge;     /* 2 nedges: their ends a, b */
+} osdm_cone_obstruction;
+
+osdm_status osdm_conemetric_cone_slack(int nv, int nf, const int *tri, int cone, int theta_pi, int rings,
+                                       osdm_cone_obstruction *out, osdm_error *err);
+void osdm_cone_obstruction_free(osdm_cone_obstruction *o);
+
 /* ---- the cone-metric atlas --------------------------------------------------- */
 
 typedef struct osdm_cone_report {
@@ -179,6 +223,8 @@ typedef struct osdm_cone_report {
     double max_cone_error;  /* max |angle sum - target| at the cones, in the atlas frames */
     int uncovered_components; /* closed genus-0 components left outside the domain */
     osdm_conemetric_result solve; /* the figures of the solve (arrays freed) */
+    double *edge_length;    /* ne: the flat metric's edge lengths (on success; NULL otherwise) */
+    double *u;              /* nv: its log scale factors (on success; NULL otherwise) */
 } osdm_cone_report;
 
 /* Everything for OSDM_ATLAS_CONE, per component (domain = in_domain, or all faces):
@@ -195,14 +241,19 @@ typedef struct osdm_cone_report {
  * each cone, 0 elsewhere). Degenerate faces after convergence give
  * OSDM_ERR_NUMERICAL ("flat metric: triangle inequality fails at face N after
  * convergence"), unless opt->allow_degenerate. opt may be NULL (tolerance
- * 1e-10, 200 steps; its target, u_initial and in_domain are ignored). report
+ * 1e-10, 200 steps; its target and in_domain are ignored, its u_initial, when given, is
+ * the start of the free vertices: a warm start, e.g. the last solve's u carried over a
+ * refinement; the domain-boundary vertices keep u = 0 whatever it says). report
  * may be NULL; otherwise free it with osdm_cone_report_free (also after a
  * failure). Measured (conemetric tests and by hand): torus.off, knot.obj,
  * rocker_arm.off, face.off and spot.obj without a vertex star work as they
  * are; eight.off and 3holes.off need osdm_conemetric_split_star around the
  * cone first (eight.off as it is converges with 3 degenerate faces in the
  * cone's star; 3holes.off has no vertex of valence 11), fertility.off diverges
- * even then; eight.hole.off (u = 0 on its 6-vertex hole, which must take all
+ * even then (the existence condition fails on ring 2, slack -2 pi; with the
+ * 12 edges osdm_conemetric_cone_slack names halved, slack 2 pi, it converges
+ * with 55 degenerate faces, which the spline refines away, spline.c);
+ * eight.hole.off (u = 0 on its 6-vertex hole, which must take all
  * the curvature) and bunny.off / decimated-knight.off without the star of
  * vertex 0 / 123 converge with 1, 4 and 4 degenerate faces (steep scale factors
  * next to a small rim, near-degenerate input faces). */

@@ -254,7 +254,14 @@ static osdm_status grow_atlas(osdm_atlas *a, int nf, int nv, osdm_error *err)
     return OSDM_OK;
 }
 
-#define SPLINE_REFINE_ROUNDS 4
+#define SPLINE_REFINE_ROUNDS 8
+#define SPLINE_ROUGH_TOLERANCE 1e-6 /* of the solves between refinements */
+/* Margin of the existence condition around a cone, in units of pi (conemetric.h). At most 2:
+ * a set V1 = all but one vertex x has slack Theta(x) / pi - 0 = 2, so no margin above 2 can be
+ * had on a small component. */
+#define SPLINE_CONE_SLACK 2
+#define SPLINE_CONE_SLACK_RINGS 16 /* the sets examined: within this many rings of the cone */
+#define SPLINE_CONE_SLACK_ROUNDS 16 /* of boundary edge splits */
 #define SPLINE_POLE_STAR_AREA 2e-4 /* a pole's star is refined until at most this share of its component */
 #define SPLINE_POLE_ROUNDS 3
 
@@ -333,13 +340,27 @@ static osdm_status refine_singular(osdm_spline *s, int rounds, osdm_error *err)
     return OSDM_OK;
 }
 
+static double edge_len(const osdm_mesh *m, const osdm_cone_report *rep, int h)
+{
+    return rep->edge_length ? rep->edge_length[m->he_edge[h]] : osdm_mesh_he_length(m, h);
+}
+
 /* The flat cone-metric atlas (conemetric.h) on the components the holomorphic atlas
  * does not cover (all of them when there is none), merged into s->at. A closed genus-0
- * component loses the star of its pole vertex (pole.h), with a free rim. Where the
- * flat metric's triangle inequality fails on a few faces, or a boundary vertex's angle
- * leaves no room for the phantom strip, the domain is refined there (refine.h: the
- * longest 3-D edge of each such face, the boundary edges at each such vertex) and the
- * metric solved again, up to SPLINE_REFINE_ROUNDS times. */
+ * component loses the star of its pole vertex (pole.h), with a free rim. A closed
+ * genus g >= 2 component gets one cone of 2 pi (2g - 1): its star split until the
+ * valence suffices (osdm_conemetric_split_rounds), then the existence condition around
+ * it restored (osdm_conemetric_cone_slack: the boundary edges of the worst vertex set's
+ * faces halved until its slack is SPLINE_CONE_SLACK; fertility.off: 12 edges, one
+ * round). Where the flat metric's triangle inequality fails on a few faces, or a
+ * boundary vertex's angle leaves no room for the phantom strip, the domain is refined
+ * there (refine.h: each such face's longest edge in the flat metric, the boundary edges
+ * at each such vertex) and the metric solved again, up to SPLINE_REFINE_ROUNDS times;
+ * those solves start from the last u and stop at SPLINE_ROUGH_TOLERANCE until one
+ * needs no refinement, which is solved again to the full tolerance. Measured on
+ * fertility.off: 59, 32, 23, 20, 8, 2, 1, 0 degenerate faces over 7 refinements (+290
+ * faces); its 14 pi cone needs them all (the longest 3-D edge, the rule before, gives
+ * the same there; the flat one is the edge that breaks the triangle inequality). */
 static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err)
 {
     const osdm_mesh *m0 = s->m;
@@ -381,12 +402,33 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
             for (int i = 0; i < nl / 2; ++i)
                 if (osdm_refinement_split(&s->ref, ln[2 * i], ln[2 * i + 1], err) == -2) return OSDM_ERR_OUT_OF_MEMORY;
         }
+        /* the rings beyond the star: the existence condition (conemetric.h) on every set of
+         * vertices around the cone, with a margin; the boundary edges of the worst set's
+         * faces halved until it holds */
+        for (int r = 0; r < SPLINE_CONE_SLACK_ROUNDS && !st; ++r) {
+            osdm_cone_obstruction ob;
+            if ((st = osdm_conemetric_cone_slack(s->ref.nv, s->ref.nf, s->ref.tri, v, 2 * (2 * g - 1),
+                                                 SPLINE_CONE_SLACK_RINGS, &ob, err)))
+                return st;
+            for (int i = 0; ob.slack < SPLINE_CONE_SLACK && i < ob.nedges; ++i)
+                if (osdm_refinement_split(&s->ref, ob.edge[2 * i], ob.edge[2 * i + 1], err) == -2)
+                    st = OSDM_ERR_OUT_OF_MEMORY;
+            const int done = ob.slack >= SPLINE_CONE_SLACK || ob.nedges == 0;
+            osdm_cone_obstruction_free(&ob);
+            if (done) break;
+        }
+        if (st) return st;
     }
     if (s->ref.nf > m0->nf && (st = osdm_refinement_mesh(&s->ref, &rm, err))) return st;
+    double *uwarm = NULL;
+    int nref = 0, rough = 0, steps = 0;
     for (int round = 0;; ++round) {
         const osdm_mesh *m = rm ? rm : m0;
         unsigned char *dom = malloc((size_t)m->nf + 1);
-        if (!dom) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        if (!dom) {
+            free(uwarm);
+            return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        }
         for (int t = 0; t < m->nf; ++t) dom[t] = !(have_holo && t < m0->nf && s->at.in_domain[t]);
         for (int i = 0; i < s->npoles; ++i) {
             const int v = s->pole_vertex[i];
@@ -400,21 +442,26 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
         osdm_conemetric_options_default(&co);
         co.free_cut_boundary = 1;
         co.allow_degenerate = 1;
+        co.u_initial = uwarm;
+        if (rough) co.tolerance = SPLINE_ROUGH_TOLERANCE;
         st = osdm_atlas_from_cone_metric(m, dom, &co, &ca, &rep, err);
+        steps += rep.solve.iterations;
         free(dom);
         if (st) break;
         /* what to refine: degenerate faces, boundary vertices with too small an outer angle */
         int nsplit = 0;
-        for (int t = 0; t < m->nf && round < SPLINE_REFINE_ROUNDS && !st; ++t) {
+        for (int t = 0; t < m->nf && nref < SPLINE_REFINE_ROUNDS && !st; ++t) {
             if (!ca.in_domain[t] || !ca.flipped[t]) continue;
+            /* the edge that is too long in the flat metric (the longest 3-D edge when the flat
+             * lengths are missing) */
             int best = 0;
             for (int k = 1; k < 3; ++k)
-                if (osdm_mesh_he_length(m, 3 * t + k) > osdm_mesh_he_length(m, 3 * t + best)) best = k;
+                if (edge_len(m, &rep, 3 * t + k) > edge_len(m, &rep, 3 * t + best)) best = k;
             const int r = osdm_refinement_split(&s->ref, m->tri[3 * t + best], m->tri[3 * t + (best + 1) % 3], err);
             if (r == -2) st = OSDM_ERR_OUT_OF_MEMORY;
             nsplit += r >= 0;
         }
-        for (int l = 0; l < m->nloops && !st && round < SPLINE_REFINE_ROUNDS; ++l)
+        for (int l = 0; l < m->nloops && !st && nref < SPLINE_REFINE_ROUNDS; ++l)
             for (int i = m->loop_offset[l]; i < m->loop_offset[l + 1]; ++i) {
                 const int h = m->loop_he[i], v = m->tri[h];
                 if (!ca.in_domain[h / 3] || 2 * SPLINE_PI - ca.angle_sum[v] >= OSDM_PHANTOM_MIN_ANGLE) continue;
@@ -425,13 +472,32 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
                 if (r1 == -2 || r2 == -2) st = OSDM_ERR_OUT_OF_MEMORY;
                 nsplit += (r1 >= 0) + (r2 >= 0);
             }
-        if (st || nsplit == 0) break;
+        if (st || (nsplit == 0 && !rough)) break;
+        /* after a refinement the next solves stop at SPLINE_ROUGH_TOLERANCE (enough to tell
+         * the degenerate faces) until one needs no refinement: that one is solved again to
+         * the full tolerance */
+        nref += nsplit > 0;
+        rough = nsplit > 0;
+        /* the next solve starts from this one's u, a new vertex at the mean of its edge's ends */
+        double *uw = rep.u ? realloc(uwarm, sizeof(double) * (size_t)s->ref.nv) : NULL;
+        if (uw) {
+            uwarm = uw;
+            for (int v = 0; v < s->ref.nv; ++v)
+                uwarm[v] = v < m->nv ? rep.u[v]
+                                     : 0.5 * (uwarm[s->ref.vedge[2 * (v - s->ref.nv_in)]] +
+                                              uwarm[s->ref.vedge[2 * (v - s->ref.nv_in) + 1]]);
+        } else {
+            free(uwarm); /* (out of memory: a cold start) */
+            uwarm = NULL;
+        }
         osdm_atlas_free(&ca);
         osdm_cone_report_free(&rep);
+        if (nsplit == 0) continue; /* the same mesh, to the full tolerance */
         osdm_mesh_destroy(rm);
         rm = NULL;
         if ((st = osdm_refinement_mesh(&s->ref, &rm, err))) break;
     }
+    free(uwarm);
     s->rm = rm;
     if (st == OSDM_ERR_TOPOLOGY) { /* nothing left to cover */
         osdm_cone_report_free(&rep);
@@ -446,7 +512,7 @@ static osdm_status add_cone_atlas(osdm_spline *s, int have_holo, osdm_error *err
                        rep.solve.first_degenerate, rep.solve.degenerate_faces, SPLINE_REFINE_ROUNDS);
     if (!st) {
         s->info.cone_metric_residual = rep.solve.residual;
-        s->info.cone_metric_iterations = rep.solve.iterations;
+        s->info.cone_metric_iterations = steps; /* all the solves' */
         s->info.cone_angle_error = rep.max_cone_error;
         s->cones = calloc((size_t)(rep.ncones + s->npoles) + 1, sizeof *s->cones);
         if (!s->cones) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
