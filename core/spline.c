@@ -1,4 +1,3 @@
-#include <stdio.h>
 /* spline.c: osdm_spline: construction (homology, holomorphic form or flat cone
  * metric per component, atlas, phantom strip, knots, control net, patch table),
  * accessors, control values, basis weights of one point, singular points and
@@ -110,6 +109,92 @@ static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osd
     free(face);
     free(bad_in);
     free(bad_dom);
+    return st;
+}
+
+/* A genus >= 2 cone's neighbourhood must come out continuous: positions evaluated from both
+ * faces at three points of every edge within CONE_CHECK_RINGS rings of the cone agree to
+ * 1e-9 of the bounding-box diagonal, or the build fails (a surface with cracks near the cone
+ * would be a silent wrong answer). Meshes without positions are not checked. */
+#define CONE_CHECK_RINGS 3
+static osdm_status check_cone_continuity(const osdm_spline *s, osdm_error *err)
+{
+    const osdm_mesh *m = s->m;
+    if (!m->pos) return OSDM_OK;
+    int any = 0;
+    for (int i = 0; i < s->ncones; ++i) any |= s->cones[i].order >= 1 && s->cones[i].vertex < m->nv;
+    if (!any) return OSDM_OK;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int v = 0; v < m->nv; ++v)
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = fmin(lo[k], m->pos[3 * v + k]);
+            hi[k] = fmax(hi[k], m->pos[3 * v + k]);
+        }
+    const double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                             (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    const int ncp = osdm_spline_num_control_points(s);
+    int *dist = malloc(sizeof(int) * (size_t)m->nv);
+    double *ctrl = malloc(sizeof(double) * 3 * (size_t)(ncp > 0 ? ncp : 1));
+    int *faces = malloc(sizeof(int) * 6 * (size_t)m->nf);
+    double *uv = malloc(sizeof(double) * 12 * (size_t)m->nf), *P = malloc(sizeof(double) * 18 * (size_t)m->nf);
+    osdm_status st = OSDM_OK;
+    if (!dist || !ctrl || !faces || !uv || !P) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    if (!st) st = osdm_spline_control_values(s, m->pos, 3, ctrl, err);
+    for (int i = 0; !st && i < s->ncones; ++i) {
+        const int z = s->cones[i].vertex;
+        if (s->cones[i].order < 1 || z >= m->nv) continue;
+        for (int v = 0; v < m->nv; ++v) dist[v] = CONE_CHECK_RINGS + 1;
+        dist[z] = 0;
+        for (int r = 0; r < CONE_CHECK_RINGS; ++r) /* vertex rings through the faces */
+            for (int f = 0; f < m->nf; ++f) {
+                int d = CONE_CHECK_RINGS + 1;
+                for (int k = 0; k < 3; ++k) d = dist[m->tri[3 * f + k]] < d ? dist[m->tri[3 * f + k]] : d;
+                for (int k = 0; k < 3; ++k)
+                    if (dist[m->tri[3 * f + k]] > d + 1) dist[m->tri[3 * f + k]] = d + 1;
+            }
+        /* three points of each interior edge of the faces within the rings, from both sides */
+        int n = 0;
+        for (int h = 0; h < 3 * m->nf; ++h) {
+            const int g = m->twin[h];
+            if (g < h) continue; /* each edge once (and none on a boundary) */
+            const int a = m->tri[h], b = osdm_he_dest(m, h);
+            if (dist[a] >= CONE_CHECK_RINGS && dist[b] >= CONE_CHECK_RINGS) continue;
+            for (int j = 1; j <= 3; ++j) {
+                const double t = 0.25 * j;
+                const int hs[2] = {h, g};
+                for (int side = 0; side < 2; ++side) {
+                    const int e = hs[side], f = e / 3, c0 = e % 3, c1 = (c0 + 1) % 3;
+                    const double tt = side ? 1 - t : t; /* the twin runs the other way */
+                    double l[3] = {0, 0, 0};
+                    l[c0] = 1 - tt;
+                    l[c1] = tt;
+                    faces[n] = f;
+                    uv[2 * n] = l[1];
+                    uv[2 * n + 1] = l[2];
+                    ++n;
+                }
+            }
+        }
+        osdm_eval_output out = {P, NULL, NULL, NULL, NULL, NULL};
+        st = osdm_spline_evaluate(s, n, faces, uv, ctrl, 3, &out, 1, err);
+        for (int q = 0; !st && q < n; q += 2) {
+            const double d = sqrt((P[3 * q] - P[3 * q + 3]) * (P[3 * q] - P[3 * q + 3]) +
+                                  (P[3 * q + 1] - P[3 * q + 4]) * (P[3 * q + 1] - P[3 * q + 4]) +
+                                  (P[3 * q + 2] - P[3 * q + 5]) * (P[3 * q + 2] - P[3 * q + 5])) /
+                             diag;
+            if (d > 1e-9)
+                st = osdm_fail(err, OSDM_ERR_NUMERICAL,
+                               "cone of %.0f pi at vertex %d: the spline is not continuous near it (gap %.1e of the "
+                               "diagonal between faces %d and %d): its fill does not cover the region the cone "
+                               "disturbs; the holomorphic atlas (--atlas auto) covers this mesh",
+                               s->cones[i].cone_angle / SPLINE_PI, z, d, faces[q], faces[q + 1]);
+        }
+    }
+    free(dist);
+    free(ctrl);
+    free(faces);
+    free(uv);
+    free(P);
     return st;
 }
 
@@ -803,6 +888,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     double t6 = now_s();
 
     if ((st = finish_figures(s, err))) goto fail;
+    if ((st = check_cone_continuity(s, err))) goto fail;
     osdm_spline_info *in = &s->info;
     in->seconds_homology = t1 - t0;
     in->seconds_conformal = t2 - t1;

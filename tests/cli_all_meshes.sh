@@ -5,8 +5,8 @@
 # with the input's Euler characteristic and, for open inputs, boundary loops made of
 # closed curves (every boundary vertex on exactly two boundary edges), and `osdm compare`
 # runs on the small open and genus-0 ones (where the build has it). Then the single cone of genus >= 2 with
-# --atlas cone (eight.off: one singular point of angle 6 pi; fertility.off: 14 pi, every
-# face evaluable, its tessellation closed with Euler characteristic -6).
+# --atlas cone (eight.off: one singular point of angle 6 pi; fertility.off: refused, exit 3,
+# one line: its spline is not continuous near the 14 pi cone yet).
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
 OSDM=$1
 MESHES=$2
@@ -76,18 +76,11 @@ tr -d ' \t\n' <"$T/info" | grep -q '"singular_points":\[{"vertex":[0-9]*,"order"
 err=$(num cone_angle_error "$T/info")
 awk -v e="$err" 'BEGIN { exit !(e < 1e-8) }' || fail "eight --atlas cone: cone angle error $err"
 [ "$(num patches "$T/info")" = "$(num faces "$T/info")" ] || fail "eight --atlas cone: faces not evaluable"
-# fertility.off (genus 4): one cone of 14 pi, every face evaluable, a closed tessellation
-"$OSDM" info "$MESHES/fertility.off" --atlas cone --json --no-timings >"$T/info" 2>"$T/err" ||
-    fail "fertility --atlas cone: $(cat "$T/err")"
-tr -d ' \t\n' <"$T/info" |
-    grep -q '"singular_points":\[{"vertex":[0-9]*,"order":6,"cone_angle":43.98229715025[0-9]*,"component":0,"position":\[[^]]*\]}\]' ||
-    fail "fertility --atlas cone: exactly one singular point, of order 6 and angle 14 pi, expected"
-err=$(num cone_angle_error "$T/info")
-awk -v e="$err" 'BEGIN { exit !(e < 1e-8) }' || fail "fertility --atlas cone: cone angle error $err"
-[ "$(num patches "$T/info")" = "$(num faces "$T/info")" ] || fail "fertility --atlas cone: faces not evaluable"
-[ -n "$(num singular_area_fraction "$T/info")" ] || fail "fertility --atlas cone: no singular_area_fraction"
-"$OSDM" tessellate "$MESHES/fertility.off" --atlas cone --rate 2 -o "$T/t.obj" 2>"$T/err" ||
-    fail "tessellate fertility --atlas cone: $(cat "$T/err")"
-s=$(surface "$T/t.obj") || fail "tessellate fertility --atlas cone: $s"
-[ "$s" = "-6 0" ] || fail "tessellate fertility --atlas cone: Euler characteristic and boundary edges $s, -6 0 expected"
+# fertility.off (genus 4): the flat metric with one cone of 14 pi solves (test_conemetric), but the
+# spline near the cone is not continuous yet: refused with exit 3 and one line, never cracks
+"$OSDM" info "$MESHES/fertility.off" --atlas cone --json --no-timings >"$T/info" 2>"$T/err"
+rc=$?
+[ "$rc" -eq 3 ] || fail "fertility --atlas cone: exit $rc, expected 3"
+[ "$(wc -l <"$T/err")" -eq 1 ] && grep -q 'cone of 14 pi at vertex [0-9]*: the spline is not continuous' "$T/err" ||
+    fail "fertility --atlas cone: message: $(cat "$T/err")"
 exit 0

@@ -4,8 +4,8 @@
  * residual, every face evaluable with partition of unity, the fills' rim figures and the
  * singular area (reported). fertility.off (14 pi) needs the existence condition around
  * its cone restored first (osdm_conemetric_cone_slack) and its degenerate faces refined
- * (7 rounds); eight.off and 3holes.off solve at once. fertility's fill rim is not
- * continuous yet (see test_fertility). */
+ * (7 rounds); eight.off and 3holes.off solve at once. fertility's spline near the cone is
+ * not continuous yet: the build refuses it with the reason (see test_fertility). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -82,12 +82,25 @@ static void test_3holes(void **state)
 static void test_fertility(void **state)
 {
     (void)state;
-    /* Measured: position gaps up to 5e-4 of the diagonal (normal 7e-3 rad) across the edges between
-     * the star of the 14 pi cone (a narrow fill: 9 faces) and the faces of its ring, and up to 5e-3 at
-     * a few other points of the ring's edges (1e-14 on eight and 3holes): the spline of the ring's
-     * faces is not continuous there yet (fill.h, patch.c: the sector rule and the fill's width for a
-     * cone of this angle); bounded here so that it does not get worse unnoticed. */
-    check_cone("fertility.off", 4, 1e-3);
+    /* Measured before the check existed: position gaps up to 5e-4 of the diagonal (normal 7e-3
+     * rad) across the edges between the star of the 14 pi cone (a narrow fill: 9 faces) and its
+     * ring, up to 5e-3 at a few other points of the ring's edges (1e-14 on eight and 3holes):
+     * the spline of the ring's faces is not continuous there yet (fill.h, patch.c: the sector
+     * rule and the fill's width for a cone of this angle). The build checks the cone's
+     * neighbourhood and refuses it: a numerical failure with the reason, not a cracked surface. */
+    osdm_mesh *m = st_load_shared("fertility.off");
+    assert_non_null(m);
+    osdm_spline_options o;
+    osdm_spline_options_default(&o);
+    o.atlas = OSDM_ATLAS_CONE;
+    osdm_spline *s = NULL;
+    osdm_error err;
+    assert_int_equal(osdm_spline_create(m, &o, &s, &err), OSDM_ERR_NUMERICAL);
+    assert_null(s);
+    print_message("fertility.off --atlas cone: %s\n", err.message);
+    assert_non_null(strstr(err.message, "cone of 14 pi at vertex"));
+    assert_non_null(strstr(err.message, "not continuous"));
+    osdm_mesh_destroy(m);
 }
 
 int main(void)
