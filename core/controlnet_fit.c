@@ -1,6 +1,8 @@
-/* controlnet_fit.c: fitted control points (osdm_controlnet_fit, controlnet.h):
- * each control point's stencil from a least-squares polynomial fitted to the base
- * vertices around its home face, taken at the key's knots by its blossom. */
+/* controlnet_fit.c: fitted control points (osdm_controlnet_fit, controlnet.h): each
+ * control point's stencil from a moving-least-squares polynomial fitted to the data
+ * vertices around its home face (developed into one sheet of its frame), taken at the
+ * key's knots by its blossom; a control point without a fit takes its Greville site on
+ * the fitted vertex positions. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -207,22 +209,28 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
     *nfitted = 0;
     if (n < 1) return OSDM_OK;
     fit_row *rows = calloc((size_t)(cn->ncp > 0 ? cn->ncp : 1), sizeof *rows);
-    fit_row *vrow = calloc((size_t)(m->nv > 0 ? m->nv : 1), sizeof *vrow); /* smoothed vertex positions */
+    fit_row *vrow = calloc((size_t)(m->nv > 0 ? m->nv : 1), sizeof *vrow); /* fitted vertex positions */
     double *vbest = malloc(sizeof(double) * (size_t)(m->nv > 0 ? m->nv : 1));
-    if (!vrow || !vbest) {
-        free(rows);
-        rows = NULL;
-    }
-    for (int v = 0; vbest && v < m->nv; ++v) vbest[v] = INFINITY;
     int *first = malloc(sizeof(int) * (size_t)(m->nf + 1)), *order = malloc(sizeof(int) * (size_t)(cn->ncp + 1));
-    if (!rows || !first || !order) {
+    int *fill = malloc(sizeof(int) * (size_t)(m->nf + 1));
+    unsigned *fstamp = calloc((size_t)(m->nf + 1), sizeof *fstamp), *vstamp = calloc((size_t)(m->nv + 1), sizeof *vstamp);
+    double *angle = malloc(sizeof(double) * (size_t)(m->nv + 1)); /* per vertex, valid where vstamp == cur */
+    unsigned char *need = calloc((size_t)(m->nv + 1), 1);
+    osdm_status st = OSDM_OK;
+    if (!rows || !vrow || !vbest || !first || !order || !fill || !fstamp || !vstamp || !angle || !need) {
         free(rows);
-        free(first);
-        free(order);
         free(vrow);
         free(vbest);
+        free(first);
+        free(order);
+        free(fill);
+        free(fstamp);
+        free(vstamp);
+        free(angle);
+        free(need);
         return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     }
+    for (int v = 0; v < m->nv; ++v) vbest[v] = INFINITY;
     /* control points grouped by home face (one development per face) */
     for (int t = 0; t <= m->nf; ++t) first[t] = 0;
     for (int i = 0; i < cn->ncp; ++i) {
@@ -230,34 +238,19 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
         ++first[home_of(m, n, &cn->key[i], beta) + 1];
     }
     for (int t = 0; t < m->nf; ++t) first[t + 1] += first[t];
-    {
-        int *fill = malloc(sizeof(int) * (size_t)(m->nf + 1));
-        if (!fill) {
-            free(rows);
-            free(first);
-            free(order);
-            return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-        }
-        memcpy(fill, first, sizeof(int) * (size_t)(m->nf + 1));
-        for (int i = 0; i < cn->ncp; ++i) {
-            int beta[3];
-            order[fill[home_of(m, n, &cn->key[i], beta)]++] = i;
-        }
-        free(fill);
+    memcpy(fill, first, sizeof(int) * (size_t)(m->nf + 1));
+    for (int i = 0; i < cn->ncp; ++i) {
+        int beta[3];
+        order[fill[home_of(m, n, &cn->key[i], beta)]++] = i;
     }
-    osdm_status st = OSDM_OK;
-    unsigned *fstamp = calloc((size_t)(m->nf + 1), sizeof *fstamp), *vstamp = calloc((size_t)(m->nv + 1), sizeof *vstamp);
+    free(fill);
     unsigned cur = 0;
-    double *angle = malloc(sizeof(double) * (size_t)(m->nv + 1)); /* per vertex, valid where vstamp == cur */
-    if (!fstamp || !vstamp || !angle) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     int ring[FIT_MAX_RING], vid[FIT_MAX_PTS], svid[FIT_MAX_PTS];
     osdm_rigid2 maps[FIT_MAX_RING];
     double xy[2 * FIT_MAX_PTS], sxy[2 * FIT_MAX_PTS], wq[FIT_MAX_PTS];
     const osdm_rigid2 id = osdm_rigid2_identity();
     /* pass 0 fits the control points; pass 1 the positions of the vertices that the rows left
      * without a fit need (their Greville sites' corners) */
-    unsigned char *need = calloc((size_t)(m->nv + 1), 1);
-    if (!need && !st) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     for (int pass = 0; pass < 2 && !st; ++pass) {
         if (pass == 1) {
             int any = 0;
