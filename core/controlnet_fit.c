@@ -10,6 +10,7 @@
 #include "controlnet.h"
 #include "dms.h"
 #include "error.h"
+#include "fill.h"
 
 #define FIT_MAX_RING 1024
 #define FIT_MAX_PTS 512
@@ -48,39 +49,6 @@ static double blossom_monomial(int n, int i, int j, const double *X)
         }
     }
     return count ? sum / count : 0.0;
-}
-
-/* Cholesky solve of the K x K system G x = b for nrhs right-hand sides (columns of B, stride
- * nrhs), in place; 0 if G is not safely positive definite. */
-static int chol_solve(double *G, int K, double *B, int nrhs)
-{
-    double dmax = 0.0;
-    for (int q = 0; q < K; ++q) dmax = fmax(dmax, G[q * K + q]);
-    for (int c = 0; c < K; ++c) {
-        double d = G[c * K + c];
-        for (int q = 0; q < c; ++q) d -= G[c * K + q] * G[c * K + q];
-        if (!(d > 1e-12 * dmax)) return 0;
-        d = sqrt(d);
-        G[c * K + c] = d;
-        for (int r = c + 1; r < K; ++r) {
-            double x = G[r * K + c];
-            for (int q = 0; q < c; ++q) x -= G[r * K + q] * G[c * K + q];
-            G[r * K + c] = x / d;
-        }
-    }
-    for (int col = 0; col < nrhs; ++col) {
-        for (int r = 0; r < K; ++r) {
-            double x = B[r * nrhs + col];
-            for (int q = 0; q < r; ++q) x -= G[r * K + q] * B[q * nrhs + col];
-            B[r * nrhs + col] = x / G[r * K + r];
-        }
-        for (int r = K - 1; r >= 0; --r) {
-            double x = B[r * nrhs + col];
-            for (int q = r + 1; q < K; ++q) x -= G[q * K + r] * B[q * nrhs + col];
-            B[r * nrhs + col] = x / G[r * K + r];
-        }
-    }
-    return 1;
 }
 
 /* The angle at corner c of the triangle q (6 doubles). */
@@ -138,7 +106,7 @@ static int mls_weights(const double *sxy, int ns, const unsigned char *use, cons
     double tr = 0;
     for (int r0 = 0; r0 < K; ++r0) tr += G[r0 * K + r0];
     for (int r0 = 3; r0 < K; ++r0) G[r0 * K + r0] += 1e-3 * tr / K;
-    if (!chol_solve(G, K, B, ns)) return 0;
+    if (osdm_fill_spd_solve(G, K, B, ns)) return 0;
     double bl[FIT_MAX_MONO] = {1.0};
     if (X) {
         double Xc[2 * (OSDM_DMS_MAX_DEGREE + 1)];
