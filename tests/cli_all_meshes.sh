@@ -4,8 +4,9 @@
 # evaluates points of the first and last faces, `osdm tessellate` is a manifold surface
 # with the input's Euler characteristic and, for open inputs, boundary loops made of
 # closed curves (every boundary vertex on exactly two boundary edges), and `osdm compare`
-# runs on the small open and genus-0 ones (where the build has it). Then the single cone of genus >= 2 with
-# --atlas cone (eight.off: one singular point of angle 6 pi; fertility.off: refused, exit 3,
+# runs on the small open and genus-0 ones (where the build has it), on face.off also with
+# --control fit (spline_control "fit", 99th percentile of |H| below half the Greville one).
+# Then the single cone of genus >= 2 with --atlas cone (eight.off: one singular point of angle 6 pi; fertility.off: refused, exit 3,
 # one line: its spline is not continuous near the 14 pi cone yet).
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
 OSDM=$1
@@ -68,6 +69,19 @@ for name in $compare_names; do
     h=$(num hausdorff_spline_loop "$T/cmp")
     awk -v h="$h" 'BEGIN { exit !(h > 0 && h < 0.05) }' || fail "compare $name: Hausdorff spline-Loop $h"
 done
+# fitted control points through the compare (face.off: a disk, so they apply): a fairer spline
+if [ -n "$compare_names" ]; then
+    for k in greville fit; do
+        "$OSDM" compare "$MESHES/face.off" --control $k --json --samples 2000 --rate 2 --no-bench >"$T/c_$k" 2>"$T/err" ||
+            fail "compare face.off --control $k: $(cat "$T/err")"
+        tr -d ' \t\n' <"$T/c_$k" | grep -q "\"spline_control\":\"$k\"" || fail "compare --control $k: spline_control"
+    done
+    pg=$(num abs_mean_curvature_p99_sampled_spline "$T/c_greville")
+    pf=$(num abs_mean_curvature_p99_sampled_spline "$T/c_fit")
+    awk -v g="$pg" -v f="$pf" 'BEGIN { exit !(f > 0 && f < 0.5 * g) }' ||
+        fail "compare face.off: p99 |H| fitted $pf, Greville $pg: fitted below half expected"
+    "$OSDM" compare "$MESHES/face.off" --control smooth --json >/dev/null 2>&1 && fail "compare --control smooth accepted"
+fi
 
 # genus >= 2 on the cone-metric atlas: one cone of angle 2 pi (2g - 1)
 "$OSDM" info "$MESHES/eight.off" --atlas cone --json --no-timings >"$T/info" 2>"$T/err" || fail "eight --atlas cone: $(cat "$T/err")"
