@@ -6,8 +6,9 @@
 # closed curves (every boundary vertex on exactly two boundary edges), and `osdm compare`
 # runs on the small open and genus-0 ones (where the build has it), on face.off also with
 # --control fit (spline_control "fit", 99th percentile of |H| below half the Greville one).
-# Then the single cone of genus >= 2 with --atlas cone (eight.off: one singular point of angle 6 pi; fertility.off: refused, exit 3,
-# one line: its spline is not continuous near the 14 pi cone yet).
+# Then the single cone of genus >= 2 with --atlas cone (eight.off: one singular point of
+# angle 6 pi; fertility.off: refused, exit 3, one line: its spline is not continuous near
+# the 14 pi cone yet).
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
 OSDM=$1
 MESHES=$2
