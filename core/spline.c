@@ -159,6 +159,8 @@ static osdm_status check_cone_continuity(const osdm_spline *s, osdm_error *err)
             if (g < h) continue; /* each edge once (and none on a boundary) */
             const int a = m->tri[h], b = osdm_he_dest(m, h);
             if (dist[a] >= CONE_CHECK_RINGS && dist[b] >= CONE_CHECK_RINGS) continue;
+            if (!osdm_spline_face_evaluable(s, h / 3) || !osdm_spline_face_evaluable(s, g / 3))
+                continue; /* (info counts those faces; the surface has a hole there, not a crack) */
             for (int j = 1; j <= 3; ++j) {
                 const double t = 0.25 * j;
                 const int hs[2] = {h, g};
