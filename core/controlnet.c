@@ -25,6 +25,16 @@ void osdm_controlnet_free(osdm_controlnet *cn)
     memset(cn, 0, sizeof *cn);
 }
 
+void osdm_controlnet_set_stencils(osdm_controlnet *cn, int *off, int *idx, double *w)
+{
+    free(cn->stencil_offset);
+    free(cn->stencil_index);
+    free(cn->stencil_weight);
+    cn->stencil_offset = off;
+    cn->stencil_index = idx;
+    cn->stencil_weight = w;
+}
+
 /* Position of beta among the betas of degree n with all entries >= 1, in the DMS order; -1 otherwise. */
 static int interior_slot(int n, const int beta[3])
 {

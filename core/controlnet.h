@@ -57,6 +57,9 @@ osdm_status osdm_controlnet_create(const osdm_mesh *m, const osdm_atlas *a, cons
                                    osdm_controlnet *out, osdm_error *err);
 void osdm_controlnet_free(osdm_controlnet *cn);
 
+/* Replaces cn's stencil table (CSR, as in osdm_controlnet) by off/idx/w, which cn takes over. */
+void osdm_controlnet_set_stencils(osdm_controlnet *cn, int *off, int *idx, double *w);
+
 /* Fitted control points (osdm_spline_options.control_points = OSDM_CONTROL_FIT, see
  * controlnet_fit.c): each control point's stencil becomes the blossom, at its key's knots,
  * of a moving-least-squares polynomial of degree min(n, 3) centred at its Greville site,

@@ -461,12 +461,7 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
             }
             off[i + 1] = (int)at;
         }
-        free(cn->stencil_offset);
-        free(cn->stencil_index);
-        free(cn->stencil_weight);
-        cn->stencil_offset = off;
-        cn->stencil_index = idx;
-        cn->stencil_weight = w;
+        osdm_controlnet_set_stencils(cn, off, idx, w);
     } else {
         free(off);
         free(idx);

@@ -792,12 +792,7 @@ static osdm_status compose_stencils(osdm_spline *s, osdm_error *err)
         free(w);
         return st;
     }
-    free(cn->stencil_offset);
-    free(cn->stencil_index);
-    free(cn->stencil_weight);
-    cn->stencil_offset = off;
-    cn->stencil_index = idx;
-    cn->stencil_weight = w;
+    osdm_controlnet_set_stencils(cn, off, idx, w);
     return OSDM_OK;
 }
 
