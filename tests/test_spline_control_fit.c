@@ -71,6 +71,20 @@ static void check_sums(const osdm_spline *s)
     assert_true(worst <= 1e-12);
 }
 
+/* The two splines' control-point stencil tables are equal entry for entry. */
+static void assert_same_stencils(const osdm_spline *a, const osdm_spline *b)
+{
+    const int *oa, *ia, *ob, *ib;
+    const double *wa, *wb;
+    osdm_spline_control_stencils(a, &oa, &ia, &wa);
+    osdm_spline_control_stencils(b, &ob, &ib, &wb);
+    const int ncp = osdm_spline_num_control_points(a);
+    assert_int_equal(osdm_spline_num_control_points(b), ncp);
+    assert_memory_equal(oa, ob, sizeof(int) * (size_t)(ncp + 1));
+    assert_memory_equal(ia, ib, sizeof(int) * (size_t)oa[ncp]);
+    assert_memory_equal(wa, wb, sizeof(double) * (size_t)oa[ncp]);
+}
+
 static void check_fair(const char *name)
 {
     osdm_mesh *m = st_load_shared(name);
@@ -132,15 +146,7 @@ static void test_singular_components_keep_greville(void **state)
     osdm_spline_get_info(f.s, &in);
     assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
     assert_int_equal(in.control_fitted, 0);
-    const int *og, *ig, *of, *if_;
-    const double *wg, *wf;
-    osdm_spline_control_stencils(g.s, &og, &ig, &wg);
-    osdm_spline_control_stencils(f.s, &of, &if_, &wf);
-    const int ncp = osdm_spline_num_control_points(g.s);
-    assert_int_equal(osdm_spline_num_control_points(f.s), ncp);
-    assert_memory_equal(og, of, sizeof(int) * (size_t)(ncp + 1));
-    assert_memory_equal(ig, if_, sizeof(int) * (size_t)og[ncp]);
-    assert_memory_equal(wg, wf, sizeof(double) * (size_t)og[ncp]);
+    assert_same_stencils(g.s, f.s);
     st_free(&g);
     st_free(&f);
     osdm_mesh_destroy(m);
@@ -163,15 +169,7 @@ static void test_saved_keeps_kind(void **state)
     osdm_spline_info in;
     osdm_spline_get_info(l, &in);
     assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
-    const int *o1, *i1, *o2, *i2;
-    const double *w1, *w2;
-    osdm_spline_control_stencils(f.s, &o1, &i1, &w1);
-    osdm_spline_control_stencils(l, &o2, &i2, &w2);
-    const int ncp = osdm_spline_num_control_points(f.s);
-    assert_int_equal(osdm_spline_num_control_points(l), ncp);
-    assert_memory_equal(o1, o2, sizeof(int) * (size_t)(ncp + 1));
-    assert_memory_equal(i1, i2, sizeof(int) * (size_t)o1[ncp]);
-    assert_memory_equal(w1, w2, sizeof(double) * (size_t)o1[ncp]);
+    assert_same_stencils(f.s, l);
     osdm_spline_destroy(l);
     free(buf);
     st_free(&f);
