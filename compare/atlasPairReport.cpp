@@ -15,14 +15,6 @@ namespace osdm_cmp {
 
 namespace {
 
-std::string fmt(const char *f, double v)
-{
-    if (!std::isfinite(v)) return "n/a";
-    char b[64];
-    snprintf(b, sizeof b, f, v);
-    return b;
-}
-
 // "3 x 4 pi" style summary of the cone angles (multiples of pi).
 std::string angleSummary(const std::vector<osdm_spline_singular_point> &z)
 {
@@ -33,20 +25,10 @@ std::string angleSummary(const std::vector<osdm_spline_singular_point> &z)
     for (size_t i = 0; i < k.size();) {
         size_t j = i;
         while (j < k.size() && std::fabs(k[j] - k[i]) < 1e-6) ++j;
-        s += (s.empty() ? "" : ", ") + std::to_string(j - i) + " x " + fmt("%.6g", k[i]) + " pi";
+        s += (s.empty() ? "" : ", ") + std::to_string(j - i) + " x " + figureText("%.6g", k[i]) + " pi";
         i = j;
     }
     return s.empty() ? "none" : s;
-}
-
-Series pathSeries(const CurvaturePath &p, const std::string &name, const std::string &color)
-{
-    Series s;
-    s.name = name;
-    s.x = p.s;
-    s.y = p.H;
-    s.color = color;
-    return s;
 }
 
 } // namespace
@@ -139,7 +121,7 @@ void addAtlasPairSection(Pipeline &p, const osdm_compare_result &r, const Camera
         lg.title = "DISTANCE TO HOLOMORPHIC / DIAG";
         render("atlas_distance.png",
                "Distance from the cone-atlas spline to the holomorphic-atlas one (closest point, / diagonal; colour "
-               "scale up to the 99.5th percentile, " + fmt("%.3g", top / topo.diag) + ")",
+               "scale up to the 99.5th percentile, " + figureText("%.3g", top / topo.diag) + ")",
                tc, col.data(), {}, &lg);
     }
 

@@ -16,20 +16,14 @@ namespace osdm_cmp {
 
 namespace {
 
-std::string fmt(const char *f, double v)
-{
-    if (!std::isfinite(v)) return "n/a";
-    char b[64];
-    snprintf(b, sizeof b, f, v);
-    return b;
-}
-
 std::vector<double> scaled(const std::vector<double> &v, double s)
 {
     std::vector<double> o(v);
     for (double &x : o) x *= s;
     return o;
 }
+
+} // namespace
 
 Series pathSeries(const CurvaturePath &p, const std::string &name, const std::string &color)
 {
@@ -40,8 +34,6 @@ Series pathSeries(const CurvaturePath &p, const std::string &name, const std::st
     s.color = color;
     return s;
 }
-
-} // namespace
 
 bool writeComparisonReport(Pipeline &p, const osdm_compare_result &r, std::string *warnings)
 {
@@ -74,14 +66,14 @@ bool writeComparisonReport(Pipeline &p, const osdm_compare_result &r, std::strin
                             "those faces only.");
     double ratio = r.value("eval_speed_ratio");
     if (std::isfinite(ratio))
-        rep.notes.push_back(ratio >= 1 ? "Spline evaluation is " + fmt("%.2f", ratio) +
+        rep.notes.push_back(ratio >= 1 ? "Spline evaluation is " + figureText("%.2f", ratio) +
                                              "x as fast as OpenSubdiv's Loop evaluation (one thread, same points)."
                                        : "Spline evaluation is slower than OpenSubdiv's Loop evaluation: ratio " +
-                                             fmt("%.2f", ratio) + " (one thread, same points).");
+                                             figureText("%.2f", ratio) + " (one thread, same points).");
     rep.notes.push_back("Distances are divided by the control mesh's bounding-box diagonal (" +
-                        fmt("%.4g", topo.diag) +
+                        figureText("%.4g", topo.diag) +
                         "); closest points by Embree point queries with exact point-triangle distances, rays along "
-                        "the sampled normals both ways up to " + fmt("%.3g", r.value("ray_far")) + " diag.");
+                        "the sampled normals both ways up to " + figureText("%.3g", r.value("ray_far")) + " diag.");
     rep.notes.push_back("Jumps are measured at " + std::to_string(p.opt.edge_points) +
                         " points per interior edge, evaluating from both faces; curvatures are made dimensionless "
                         "with the diagonal (H diag, K diag^2).");
@@ -159,7 +151,7 @@ bool writeComparisonReport(Pipeline &p, const osdm_compare_result &r, std::strin
         lg.vmax = top / topo.diag;
         lg.title = S ? "DISTANCE TO LOOP / DIAG" : "DISTANCE TO CONTROL / DIAG";
         std::string scale = " Colour scale up to the 99.5th percentile of the vertex distances (" +
-                            fmt("%.3g", top / topo.diag) + "); the largest is " + fmt("%.3g", dmax / topo.diag) + ".";
+                            figureText("%.3g", top / topo.diag) + "); the largest is " + figureText("%.3g", dmax / topo.diag) + ".";
         render("distance.png",
                (S ? "Distance from the spline to the Loop surface (closest point, / diagonal)."
                   : "Distance from the Loop surface to the control mesh (/ diagonal; no spline in this run).") + scale,

@@ -18,6 +18,7 @@
 #include "result.h"
 #include "smoothness.h"
 #include "splineSurface.h"
+#include "svgPlot.h"
 
 namespace osdm_cmp {
 
@@ -66,6 +67,8 @@ std::vector<Marker> vertexMarkers(const Surface &s, const MeshTopo &topo, const 
 
 // Writes the report into p.opt.report_dir; problems go to *warnings.
 bool writeComparisonReport(Pipeline &p, const osdm_compare_result &r, std::string *warnings);
+// |H| along a curvature path as a plot series (the main report's and the atlas pair's plots).
+Series pathSeries(const CurvaturePath &p, const std::string &name, const std::string &color);
 
 } // namespace osdm_cmp
 

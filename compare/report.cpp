@@ -2,6 +2,8 @@
 #include "report.h"
 
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -9,6 +11,14 @@
 #include "svgPlot.h"
 
 namespace osdm_cmp {
+
+std::string figureText(const char *f, double v)
+{
+    if (!std::isfinite(v)) return "n/a";
+    char b[64];
+    snprintf(b, sizeof b, f, v);
+    return b;
+}
 
 bool makeDirectories(const std::string &dir, std::string *err)
 {

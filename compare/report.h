@@ -41,6 +41,9 @@ bool writeReport(const std::string &dir, const ReportData &r, std::string *err);
 
 std::vector<std::string> htmlReferences(const std::string &html);
 
+// A figure for the page: v by the printf format f, or "n/a" when v is not finite.
+std::string figureText(const char *f, double v);
+
 // mkdir -p
 bool makeDirectories(const std::string &dir, std::string *err);
 
