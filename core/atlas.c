@@ -114,17 +114,19 @@ static int lay_out_corner(double a, double b, double c, double *x, double *y)
     return 1;
 }
 
+double osdm_atlas_corner_angle(const double *c, int k)
+{
+    const double *p = c + 2 * k, *q = c + 2 * ((k + 1) % 3), *r = c + 2 * ((k + 2) % 3);
+    double ax = q[0] - p[0], ay = q[1] - p[1], bx = r[0] - p[0], by = r[1] - p[1];
+    return atan2(ax * by - ay * bx, ax * bx + ay * by);
+}
+
 void osdm_atlas_angle_sums(const osdm_mesh *m, osdm_atlas *a)
 {
     for (int v = 0; v < a->nv; ++v) a->angle_sum[v] = 0;
     for (int t = 0; t < m->nf; ++t) {
         if (!a->in_domain[t]) continue;
-        const double *c = a->corner + 6 * t;
-        for (int k = 0; k < 3; ++k) {
-            const double *p = c + 2 * k, *q = c + 2 * ((k + 1) % 3), *r = c + 2 * ((k + 2) % 3);
-            double ax = q[0] - p[0], ay = q[1] - p[1], bx = r[0] - p[0], by = r[1] - p[1];
-            a->angle_sum[m->tri[3 * t + k]] += atan2(ax * by - ay * bx, ax * bx + ay * by);
-        }
+        for (int k = 0; k < 3; ++k) a->angle_sum[m->tri[3 * t + k]] += osdm_atlas_corner_angle(a->corner + 6 * t, k);
     }
 }
 

@@ -70,6 +70,9 @@ void osdm_atlas_free(osdm_atlas *a);
 /* Total frame angle at each vertex over the domain faces (a->angle_sum, a->nv entries). */
 void osdm_atlas_angle_sums(const osdm_mesh *m, osdm_atlas *a);
 
+/* The signed angle at corner k of the frame triangle q (6 doubles): negative on a flipped face. */
+double osdm_atlas_corner_angle(const double *q, int k);
+
 /* The rigid map from face(g)'s frame into face(h)'s frame (g = twin h, two faces of
  * one edge, their corners already laid out) taking the shared edge's endpoints onto
  * each other: rotation from the two edge directions, translation matching the midpoints. */

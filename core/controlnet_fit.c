@@ -51,14 +51,6 @@ static double blossom_monomial(int n, int i, int j, const double *X)
     return count ? sum / count : 0.0;
 }
 
-/* The angle at corner c of the triangle q (6 doubles). */
-static double corner_angle(const double *q, int c)
-{
-    const double *p0 = q + 2 * c, *p1 = q + 2 * ((c + 1) % 3), *p2 = q + 2 * ((c + 2) % 3);
-    const double ux = p1[0] - p0[0], uy = p1[1] - p0[1], vx = p2[0] - p0[0], vy = p2[1] - p0[1];
-    return fabs(atan2(ux * vy - uy * vx, ux * vx + uy * vy));
-}
-
 /* Moving least squares: the polynomial of degree min(n, 3) (K terms) fitted to samples sxy
  * (ns of them) with the weights (1 - r)^4 (4 r + 1), r = |x - x0| / R, its terms of degree >= 2
  * damped by 1e-3 of the normal matrix's mean diagonal (affine data is fitted exactly), taken
@@ -274,10 +266,10 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
                         vstamp[v] = cur;
                         angle[v] = 0;
                     }
-                    if (angle[v] + corner_angle(a->corner + 6 * ring[r], c) > FIT_TWO_PI + 1e-6) fits = 0;
+                    if (angle[v] + fabs(osdm_atlas_corner_angle(a->corner + 6 * ring[r], c)) > FIT_TWO_PI + 1e-6) fits = 0;
                 }
                 if (!fits) continue;
-                for (int c = 0; c < 3; ++c) angle[m->tri[3 * ring[r] + c]] += corner_angle(a->corner + 6 * ring[r], c);
+                for (int c = 0; c < 3; ++c) angle[m->tri[3 * ring[r] + c]] += fabs(osdm_atlas_corner_angle(a->corner + 6 * ring[r], c));
                 ring[kept++] = ring[r];
             }
             nr = kept;
