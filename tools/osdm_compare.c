@@ -280,33 +280,25 @@ static int run_markdown(const run_args *a, osdm_compare_options *o)
         printf("| %s |", base_name(path));
         if (o->atlas_pair) {
             md_pair_row(r);
-            printf("\n");
-            fflush(stdout);
-            osdm_error pe;
-            if (osdm_compare_result_atlas_pair_error(r, &pe) != OSDM_OK) {
-                fprintf(stderr, "osdm: %s: %s\n", base_name(path), pe.message);
-                if (!rc) rc = osdm_status_class(pe.status) ? osdm_status_class(pe.status) : EXIT_INPUT;
-            }
-            osdm_compare_result_destroy(r);
-            osdm_mesh_destroy(m);
-            continue;
+        } else {
+            md_num(r, "genus", "%.0f");
+            md_num(r, "extraordinary_vertices", "%.0f");
+            md_num(r, "non_c2_points_spline", "%.0f");
+            md_num(r, "hausdorff_spline_loop", "%.2e");
+            md_num(r, "rms_spline_loop", "%.2e");
+            md_num(r, "hausdorff_spline_control", "%.2e");
+            md_num(r, "hausdorff_loop_control", "%.2e");
+            md_num(r, "normal_jump_max_spline", "%.1e");
+            md_num(r, "normal_jump_max_loop", "%.1e");
+            md_num(r, "construction_seconds_spline", "%.3f");
+            md_num(r, "construction_seconds_loop", "%.3f");
+            md_num(r, "eval_speed_ratio", "%.3f");
         }
-        md_num(r, "genus", "%.0f");
-        md_num(r, "extraordinary_vertices", "%.0f");
-        md_num(r, "non_c2_points_spline", "%.0f");
-        md_num(r, "hausdorff_spline_loop", "%.2e");
-        md_num(r, "rms_spline_loop", "%.2e");
-        md_num(r, "hausdorff_spline_control", "%.2e");
-        md_num(r, "hausdorff_loop_control", "%.2e");
-        md_num(r, "normal_jump_max_spline", "%.1e");
-        md_num(r, "normal_jump_max_loop", "%.1e");
-        md_num(r, "construction_seconds_spline", "%.3f");
-        md_num(r, "construction_seconds_loop", "%.3f");
-        md_num(r, "eval_speed_ratio", "%.3f");
         printf("\n");
         fflush(stdout);
-        osdm_error se;
-        if (osdm_compare_result_spline_error(r, &se) != OSDM_OK) {
+        osdm_error se; /* the row's failure: the atlas pair's, or the spline's */
+        if ((o->atlas_pair ? osdm_compare_result_atlas_pair_error(r, &se) : osdm_compare_result_spline_error(r, &se)) !=
+            OSDM_OK) {
             fprintf(stderr, "osdm: %s: %s\n", base_name(path), se.message);
             if (!rc) rc = osdm_status_class(se.status) ? osdm_status_class(se.status) : EXIT_INPUT;
         }
