@@ -4,13 +4,19 @@
 #include "forms.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "error.h"
 #include "harmonic.h"
+#include "zero_sites.h"
 
 #define FORMS_PI 3.14159265358979323846
+#define FORMS_PLACE_KEEP 1.0       /* zero placement: the uniform form stays when its zeros score <= this */
+#define FORMS_PLACE_CANDIDATES 32  /* random forms tried otherwise */
+#define FORMS_PLACE_SEPARATION 4   /* edges between two zeros of a candidate, at least */
+#define FORMS_PLACE_GAIN 0.5       /* a candidate replaces the uniform form when it scores at most this share */
 
 static inline double he_sign(const osdm_mesh *m, int h) { return m->edge_he[m->he_edge[h]] == h ? 1.0 : -1.0; }
 /* Value of an edge 1-form along half-edge h. */
@@ -236,6 +242,174 @@ static osdm_status classify_faces(const osdm_mesh *m, int comp, osdm_holomorphic
 }
 
 /* ---- one component ---- */
+/* Steps 5-6 for coefficient vector c: the form on the component's edges (out->omega), its
+ * face images classified (classify_faces) and each vertex's zero order, from the winding of
+ * its outgoing edge images (interior angles of the images, negative on faces classified as
+ * flipped, so a flipped face's angles sum to -pi exactly and the index sum identity of
+ * merge_zeros holds). */
+static osdm_status apply_form(const osdm_mesh *m, int comp, const double *w, const double *conj, int n, const double *c,
+                              osdm_holomorphic *out, osdm_error *err)
+{
+    const int ne = m->ne;
+    for (int e = 0; e < ne; ++e) {
+        if (m->tri_comp[osdm_he_face(m->edge_he[e])] != comp) continue;
+        double re = 0, im = 0;
+        for (int i = 0; i < n; ++i) {
+            re += c[i] * w[(size_t)i * ne + e];
+            im += c[i] * conj[(size_t)i * ne + e];
+        }
+        out->omega[2 * e] = re;
+        out->omega[2 * e + 1] = im;
+    }
+    osdm_status st = classify_faces(m, comp, out, err);
+    if (st) return st;
+    for (int v = 0; v < m->nv; ++v) {
+        if (m->vert_comp[v] != comp) continue;
+        int h0 = m->vert_he[v], h = h0;
+        double total = 0;
+        do {
+            int hp = osdm_he_prev(h);
+            double s1 = he_sign(m, h), s2 = -he_sign(m, hp);
+            double ax = s1 * out->omega[2 * m->he_edge[h]], ay = s1 * out->omega[2 * m->he_edge[h] + 1];
+            double bx = s2 * out->omega[2 * m->he_edge[hp]], by = s2 * out->omega[2 * m->he_edge[hp] + 1];
+            double ang = fabs(angle_between(ax, ay, bx, by));
+            total += out->face_flipped[h / 3] ? -ang : ang;
+            h = osdm_he_rotate_ccw(m, h);
+        } while (h >= 0 && h != h0);
+        out->vertex_order[v] = (int)lround(total / (2 * FORMS_PI)) - 1;
+    }
+    return OSDM_OK;
+}
+
+/* Zero sites of the form in out (after apply_form): the vertices of nonzero order and the
+ * corners of flipped faces. */
+static int is_zero_site(const osdm_mesh *m, const osdm_holomorphic *out, int v)
+{
+    if (out->vertex_order[v] != 0) return 1;
+    const int h0 = m->vert_he[v];
+    int h = h0;
+    do {
+        if (out->face_flipped[h / 3]) return 1;
+        h = osdm_he_rotate_ccw(m, h);
+    } while (h >= 0 && h != h0);
+    return 0;
+}
+
+/* 1 if two distinct zeros of the form in out (clusters of adjacent zero sites) lie within
+ * `rings` edges of each other: their fills would compete for the same faces. label, dist,
+ * queue: nv scratch each. */
+static int zeros_too_close(const osdm_mesh *m, int comp, const osdm_holomorphic *out, int rings, int *label, int *dist,
+                           int *queue)
+{
+    int head = 0, tail = 0;
+    for (int v = 0; v < m->nv; ++v) {
+        label[v] = -1;
+        dist[v] = -1;
+        if (m->vert_comp[v] == comp && is_zero_site(m, out, v)) {
+            label[v] = v;
+            dist[v] = 0;
+            queue[tail++] = v;
+        }
+    }
+    /* clusters: adjacent sites share the smallest label (a few sweeps; clusters are small) */
+    for (int changed = 1; changed;) {
+        changed = 0;
+        for (int q = 0; q < tail; ++q) {
+            const int v = queue[q], h0 = m->vert_he[v];
+            int h = h0;
+            do {
+                const int u = osdm_he_dest(m, h);
+                if (dist[u] == 0 && label[u] < label[v]) {
+                    label[v] = label[u];
+                    changed = 1;
+                }
+                h = osdm_he_rotate_ccw(m, h);
+            } while (h >= 0 && h != h0);
+        }
+    }
+    while (head < tail) {
+        const int v = queue[head++], h0 = m->vert_he[v];
+        int h = h0;
+        do {
+            const int u = osdm_he_dest(m, h);
+            if (dist[u] < 0) {
+                if (dist[v] + 1 <= rings) {
+                    dist[u] = dist[v] + 1;
+                    label[u] = label[v];
+                    queue[tail++] = u;
+                }
+            } else if (label[u] != label[v] && dist[u] + dist[v] + 1 <= rings) {
+                return 1;
+            }
+            h = osdm_he_rotate_ccw(m, h);
+        } while (h >= 0 && h != h0);
+    }
+    return 0;
+}
+
+/* The worst zero_sites score over the zero sites of the form in out. */
+static double worst_zero_site(const osdm_mesh *m, int comp, const osdm_holomorphic *out, const double *site)
+{
+    double worst = 0;
+    for (int v = 0; v < m->nv; ++v)
+        if (m->vert_comp[v] == comp && is_zero_site(m, out, v)) worst = fmax(worst, site[v]);
+    return worst;
+}
+
+/* Zero placement (forms.h): coef holds the most uniform form; it is replaced by the candidate
+ * whose zeros sit where the mesh bends least when the uniform form's worst zero site scores
+ * above FORMS_PLACE_KEEP. */
+static osdm_status place_zeros(const osdm_mesh *m, int comp, const double *w, const double *conj, int n,
+                               const select_ctx *sx, double *coef, osdm_holomorphic *out, osdm_conformal_stats *cs,
+                               osdm_error *err)
+{
+    double *site = malloc(sizeof(double) * (size_t)(m->nv + 1));
+    int *scratch = malloc(sizeof(int) * 3 * (size_t)(m->nv + 1));
+    if (!site || !scratch) {
+        free(site);
+        free(scratch);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    osdm_status st = osdm_zero_site_scores(m, comp, site, err);
+    if (!st) st = apply_form(m, comp, w, conj, n, coef, out, err);
+    double best = st ? 0 : worst_zero_site(m, comp, out, site);
+    cs->zero_site_score = best;
+    if (st || best <= FORMS_PLACE_KEEP) goto done;
+    const double uniform_score = best;
+    double bc[16];
+    memcpy(bc, coef, sizeof(double) * (size_t)n);
+    uint64_t rng = 0x9E3779B97F4A7C15ull ^ (uint64_t)comp;
+    for (int k = 0; k < FORMS_PLACE_CANDIDATES && !st; ++k) {
+        double c[16];
+        for (int i = 0; i < n; ++i) {
+            rng ^= rng << 13; /* xorshift64 */
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            c[i] = 2.0 * (double)(rng >> 11) / 9007199254740992.0 - 1.0;
+        }
+        normalise(c, n);
+        if (!isfinite(uniformity_eval(sx, c, NULL))) continue;
+        if ((st = apply_form(m, comp, w, conj, n, c, out, err))) break;
+        const double score = worst_zero_site(m, comp, out, site);
+        if (score < best && !zeros_too_close(m, comp, out, FORMS_PLACE_SEPARATION, scratch, scratch + m->nv,
+                                              scratch + 2 * (size_t)m->nv)) {
+            best = score;
+            memcpy(bc, c, sizeof(double) * (size_t)n);
+        }
+    }
+    if (!st && best <= FORMS_PLACE_GAIN * uniform_score) {
+        memcpy(coef, bc, sizeof(double) * (size_t)n);
+        const double u = uniformity_eval(sx, coef, NULL);
+        cs->uniformity = u > 0 ? sqrt(u) : 0;
+        cs->zero_site_score = best;
+        cs->zeros_placed = 1;
+    }
+done:
+    free(site);
+    free(scratch);
+    return st;
+}
+
 static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, int comp,
                                    const osdm_holomorphic_options *opt, const double *given,
                                    osdm_holomorphic *out, int slot, osdm_error *err)
@@ -365,25 +539,18 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
     } else {
         double u = select_uniform(&sx, coef);
         cs->uniformity = u > 0 ? sqrt(u) : 0;
+        if (m->pos && !(opt && opt->uniform_only) && isfinite(u) &&
+            (st = place_zeros(m, comp, w, conj, n, &sx, coef, out, cs, err))) {
+            free(sx.Q);
+            return st;
+        }
     }
     free(sx.Q);
     if (!isfinite(cs->uniformity))
         return osdm_fail(err, OSDM_ERR_NUMERICAL, "component %d: the selected holomorphic form vanishes", comp);
 
-    /* The chosen form. */
-    for (int e = 0; e < ne; ++e) {
-        if (m->tri_comp[osdm_he_face(m->edge_he[e])] != comp) continue;
-        double re = 0, im = 0;
-        for (int i = 0; i < n; ++i) {
-            re += coef[i] * w[(size_t)i * ne + e];
-            im += coef[i] * conj[(size_t)i * ne + e];
-        }
-        out->omega[2 * e] = re;
-        out->omega[2 * e + 1] = im;
-    }
-
-    /* 5. Face images: flips and angle distortion. */
-    if ((st = classify_faces(m, comp, out, err))) return st;
+    /* The chosen form, its face images and zeros (steps 5-6 in apply_form). */
+    if ((st = apply_form(m, comp, w, conj, n, coef, out, err))) return st;
     double dsum = 0;
     long long dn = 0;
     cs->angle_distortion_max = 0;
@@ -413,25 +580,6 @@ static osdm_status component_forms(const osdm_mesh *m, const osdm_homology *hb, 
         }
     }
     cs->angle_distortion_mean = dn ? dsum / (double)dn : 0;
-
-    /* 6. Zeros: winding of the outgoing edge images around each vertex, from the
-     * image's interior angles, negative on faces classified as flipped (so a flipped
-     * face's angles sum to -pi exactly and the index sum identity of merge_zeros holds). */
-    for (int v = 0; v < m->nv; ++v) {
-        if (m->vert_comp[v] != comp) continue;
-        int h0 = m->vert_he[v], h = h0;
-        double total = 0;
-        do {
-            int hp = osdm_he_prev(h);
-            double s1 = he_sign(m, h), s2 = -he_sign(m, hp);
-            double ax = s1 * out->omega[2 * m->he_edge[h]], ay = s1 * out->omega[2 * m->he_edge[h] + 1];
-            double bx = s2 * out->omega[2 * m->he_edge[hp]], by = s2 * out->omega[2 * m->he_edge[hp] + 1];
-            double ang = fabs(angle_between(ax, ay, bx, by));
-            total += out->face_flipped[h / 3] ? -ang : ang;
-            h = osdm_he_rotate_ccw(m, h);
-        } while (h >= 0 && h != h0);
-        out->vertex_order[v] = (int)lround(total / (2 * FORMS_PI)) - 1;
-    }
     return OSDM_OK;
 }
 

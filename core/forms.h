@@ -18,6 +18,19 @@
  * `uniformity` is sqrt(U), the coefficient of variation of |w|^2.
  * Explicit coefficients (options) bypass the search.
  *
+ * Zero placement (on meshes with positions, unless uniform_only). The spline near a
+ * zero is its fill blended into Greville control points, which follow the mesh, so
+ * it is only as smooth as the mesh is gentle there (on 3holes.off the uniform form
+ * puts a zero on a sharp bend: max |H| near it 48 x the surface's 95th percentile).
+ * Each vertex gets a bend score (zero_sites.h: 1 = as sharp as the mesh's 95th
+ * percentile edge). When the uniform form's worst zero scores above
+ * FORMS_PLACE_KEEP, FORMS_PLACE_CANDIDATES forms of random coefficients
+ * (deterministic) are tried; the one whose worst zero scores lowest, with its zeros
+ * at least FORMS_PLACE_SEPARATION edges apart (their fills need room), replaces the
+ * uniform form if it scores at most FORMS_PLACE_GAIN of the uniform form's score.
+ * Uniformity is not a constraint (it changes the charts' scale across the surface,
+ * not their conformality).
+ *
  * Laplacian. The cotangent Laplacian is the P1 finite-element stiffness matrix, so
  * it is SPD after pinning one vertex even with negative weights (obtuse triangles);
  * negative weights do however break the discrete maximum principle and can flip
@@ -46,6 +59,7 @@ typedef struct osdm_holomorphic_options {
      * 2g real coefficients; NULL selects by uniformity. */
     const double *coefficients;
     int num_coefficients;
+    int uniform_only;            /* 1: the most uniform form, wherever its zeros fall (no placement) */
 } osdm_holomorphic_options;
 
 typedef struct osdm_conformal_stats {
@@ -62,6 +76,8 @@ typedef struct osdm_conformal_stats {
     double angle_distortion_max;
     double uniformity;           /* sqrt(U(c)) of the chosen form */
     int flipped_faces;           /* all of them belong to singular points (zeros inside faces) */
+    int zeros_placed;            /* 1: zero placement replaced the uniform form */
+    double zero_site_score;      /* the chosen form's worst zero site (zero_sites.h); 0 without placement */
     int coef_offset;             /* into osdm_holomorphic.coefficients, 2g entries */
 } osdm_conformal_stats;
 

@@ -847,7 +847,7 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     const int use_cone = o.atlas == OSDM_ATLAS_CONE || (o.atlas == OSDM_ATLAS_AUTO && nother > 0);
     if (use_holo) {
         osdm_holomorphic_options ho = {OSDM_LAPLACIAN_AUTO, o.holomorphic_coefficients,
-                                       o.num_holomorphic_coefficients};
+                                       o.num_holomorphic_coefficients, o.uniform_form};
         if ((st = osdm_holomorphic_compute(mesh, &s->hb, &ho, &s->h, err))) goto fail;
     }
     double t2 = now_s();

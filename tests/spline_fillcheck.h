@@ -4,7 +4,11 @@
  * derivatives against central differences on the fill faces, continuity across every
  * edge of a fill face (a point on the edge through both faces: position, normal), the
  * largest |H| inside the singular disks against the 95th percentile over the surface
- * and the spline's own largest elsewhere, and the singular area. */
+ * and the spline's own largest elsewhere, and the singular area. The largest |H| is
+ * measured twice: on the coarse grid that also gives the percentile (21 points per
+ * face), and on a fine grid (496 points per face) over the faces that reach a disk and
+ * two rings of faces around them, where the coarse grid misses narrow peaks (5-100x
+ * higher on the genus >= 2 dev meshes). */
 #ifndef OSDM_SPLINE_FILLCHECK_H
 #define OSDM_SPLINE_FILLCHECK_H
 
@@ -16,7 +20,9 @@ typedef struct fill_figures {
     double dworst, d2worst;  /* first / second derivatives vs central differences (relative) */
     double dp, dn;           /* across fill faces' edges: position (diagonal), normal (rad) */
     int pairs;
-    double hmax_fill, hmax, p95; /* |H|: in the disks, everywhere, 95th percentile */
+    double hmax_fill, hmax, p95; /* |H|: in the disks, everywhere, 95th percentile (coarse grid) */
+    double hfine_disk, hfine_near; /* |H| on the fine grid: in the disks; on those faces and two rings
+                                      around them outside the disks */
     int hmax_at;
     double hmax_u, hmax_v;
     double area;             /* osdm_spline_singular_area_fraction */
@@ -147,6 +153,37 @@ static inline fill_figures fill_check(st_spline *c)
     qsort(hs, (size_t)nh, sizeof *hs, fc_cmp_double);
     const double p95 = hs[(int)(0.95 * (nh - 1))];
     free(hs);
+    /* the fine grid on the faces that reach a disk (a coarse point in it, or a fill patch) and
+     * two rings of faces around them */
+    unsigned char *near = calloc((size_t)m->nf, 1), *grow = malloc((size_t)m->nf);
+    for (int f = 0; f < m->nf; ++f) {
+        near[f] = fc_on_fill(c, f);
+        for (int a = 0; a < G && !near[f]; ++a)
+            for (int b = 0; a + b < G && !near[f]; ++b)
+                near[f] = (unsigned char)osdm_spline_face_in_disk(c->s, f, (a + 1.0 / 3) / G, (b + 1.0 / 3) / G);
+    }
+    for (int ring = 0; ring < 2; ++ring) {
+        memcpy(grow, near, (size_t)m->nf);
+        for (int h = 0; h < 3 * m->nf; ++h)
+            if (near[h / 3] && m->twin[h] >= 0) grow[m->twin[h] / 3] = 1;
+        memcpy(near, grow, (size_t)m->nf);
+    }
+    const int GF = 30;
+    double hfine_disk = 0, hfine_near = 0;
+    for (int f = 0; f < m->nf; ++f) {
+        if (!near[f]) continue;
+        for (int a = 0; a <= GF; ++a)
+            for (int b = 0; a + b <= GF; ++b) {
+                const double u = (a + 0.3) / (GF + 1), v = (b + 0.3) / (GF + 1);
+                double e[18], n[3], H, K;
+                fc_eval(c, f, u, v, e);
+                st_curvature(e, n, &H, &K);
+                if (osdm_spline_face_in_disk(c->s, f, u, v)) hfine_disk = fmax(hfine_disk, fabs(H));
+                else hfine_near = fmax(hfine_near, fabs(H));
+            }
+    }
+    free(near);
+    free(grow);
     double area;
     assert_int_equal(osdm_spline_singular_area_fraction(c->s, &area, &err), OSDM_OK);
     F.pu = pu;
@@ -162,6 +199,8 @@ static inline fill_figures fill_check(st_spline *c)
     F.hmax_at = hmax_at;
     F.hmax_u = hmax_u;
     F.hmax_v = hmax_v;
+    F.hfine_disk = hfine_disk;
+    F.hfine_near = hfine_near;
     F.area = area;
     return F;
 }

@@ -160,7 +160,7 @@ static void test_explicit_coefficients(void **s)
     osdm_homology hb;
     osdm_holomorphic h;
     double c[2] = {0.6, -0.8};
-    osdm_holomorphic_options opt = {OSDM_LAPLACIAN_AUTO, c, 2};
+    osdm_holomorphic_options opt = {OSDM_LAPLACIAN_AUTO, c, 2, 0};
     assert_int_equal(osdm_homology_compute(m, &hb, &err), OSDM_OK);
     assert_int_equal(osdm_holomorphic_compute(m, &hb, &opt, &h, &err), OSDM_OK);
     for (int e = 0; e < m->ne; ++e) {
@@ -225,7 +225,7 @@ static void test_laplacian_choice(void **s)
     osdm_homology hb;
     assert_int_equal(osdm_homology_compute(m, &hb, &err), OSDM_OK);
     osdm_holomorphic hc, hd, ha;
-    osdm_holomorphic_options oc = {OSDM_LAPLACIAN_COTAN, NULL, 0}, od = {OSDM_LAPLACIAN_INTRINSIC_DELAUNAY, NULL, 0};
+    osdm_holomorphic_options oc = {OSDM_LAPLACIAN_COTAN, NULL, 0, 0}, od = {OSDM_LAPLACIAN_INTRINSIC_DELAUNAY, NULL, 0, 0};
     assert_int_equal(osdm_holomorphic_compute(m, &hb, &oc, &hc, &err), OSDM_OK);
     assert_int_equal(osdm_holomorphic_compute(m, &hb, &od, &hd, &err), OSDM_OK);
     assert_int_equal(osdm_holomorphic_compute(m, &hb, NULL, &ha, &err), OSDM_OK);

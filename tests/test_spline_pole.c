@@ -47,7 +47,9 @@ static void check_sphere(const char *name, osdm_mesh *m, double max_area, double
                   "%.2f x the surface's 95th percentile (whole surface: %.2f x); singular area %.3f %%\n",
                   name, z.vertex, P->pole[0].nstar, P->pole[0].nband, P->pole[0].ncp, F.pu, F.pud, F.dworst,
                   F.d2worst, F.pairs, F.dp, F.dn, F.hmax_fill / F.p95, F.hmax / F.p95, 100 * F.area);
-    print_message("  (max |H| in the disk at face %d, u %.2f v %.2f)\n", F.hmax_at, F.hmax_u, F.hmax_v);
+    print_message("  (max |H| in the disk at face %d, u %.2f v %.2f; on the fine grid: in the disk %.2f x, within two "
+                  "rings of faces outside it %.2f x)\n",
+                  F.hmax_at, F.hmax_u, F.hmax_v, F.hfine_disk / F.p95, F.hfine_near / F.p95);
     assert_true(F.pu <= 1e-12);
     /* (derivative weights of the refined star carry the Jacobians, as in test_spline_refined; measured
      * on bunny: 6e-13 to 1e-11 depending on where within its tolerance the flat metric's Newton path
@@ -58,9 +60,15 @@ static void check_sphere(const char *name, osdm_mesh *m, double max_area, double
     assert_true(F.dp <= 1e-9);
     assert_true(F.dn <= 1e-6);
     assert_true(F.area <= max_area);
-    /* spike_bound > 0: the issue's figure (max |H| in the disk <= spike_bound x the 95th percentile);
-     * 0: no worse than half the spline's own largest |H| elsewhere (the Greville spline's creases) */
-    assert_true(spike_bound > 0 ? F.hmax_fill <= spike_bound * F.p95 : F.hmax_fill <= 0.5 * F.hmax);
+    /* spike_bound > 0: the issue's figure (max |H| in the disk <= spike_bound x the 95th percentile,
+     * on both grids); 0: no worse than half the spline's own largest |H| elsewhere (the Greville
+     * spline's creases) */
+    if (spike_bound > 0) {
+        assert_true(F.hmax_fill <= spike_bound * F.p95);
+        assert_true(F.hfine_disk <= spike_bound * F.p95);
+    } else {
+        assert_true(F.hmax_fill <= 0.5 * F.hmax);
+    }
     st_free(&c);
 }
 

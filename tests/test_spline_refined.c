@@ -47,9 +47,10 @@ static void check_refined(const char *name)
     print_message("%s, 2 rounds of refinement: singular area %.3f %% (unrefined %.3f %%); partition of unity "
                   "%.1e (derivatives %.1e); derivatives vs central differences %.1e (second %.1e); across %d "
                   "edge points of fill faces: position %.1e (diagonal), normal %.1e rad; max |H| in the disks "
-                  "%.2f x the 95th percentile (the spline's own largest: %.2f x)\n",
+                  "%.2f x the 95th percentile (the spline's own largest: %.2f x); on the fine grid: in the disks %.2f x, "
+                  "within two rings of faces outside them %.2f x\n",
                   name, 100 * F.area, 100 * area0, F.pu, F.pud, F.dworst, F.d2worst, F.pairs, F.dp, F.dn,
-                  F.hmax_fill / F.p95, F.hmax / F.p95);
+                  F.hmax_fill / F.p95, F.hmax / F.p95, F.hfine_disk / F.p95, F.hfine_near / F.p95);
     assert_true(F.area <= 0.01);
     assert_true(F.area < area0);
     assert_true(F.pu <= 1e-12);

@@ -42,6 +42,8 @@ static const char usage_text[] =
     "  --knot-fraction F         knot cloud radius / distance to the nearest opposite edge (default 0.2)\n"
     "  --form-coefficients C,... the holomorphic form sum_i c_i (h_i + i *h_i) instead of the most\n"
     "                            uniform one (2g numbers per component; see info's conformal.coefficients)\n"
+    "  --uniform-form            the most uniform holomorphic form even where it puts a zero on a sharp\n"
+    "                            bend of the mesh (default: such zeros are moved by choosing another form)\n"
     "  --refine-singular N       split the star of each zero of the holomorphic form 1-to-4, N times\n"
     "                            (the frames subdivided, the zeros kept): smaller singular disks\n"
     "                            (default 2; 0 = the unrefined domain)\n"
@@ -62,8 +64,8 @@ static const char usage_text[] =
 
 const char cli_common_help[] =
     "  --degree 2|3  --atlas auto|holomorphic|cone  --threads N  --knot-fraction F\n"
-    "  --form-coefficients C,...  --refine-singular N  --control greville|fit  --compact  --max-faces N\n"
-    "  --max-vertices N   (see 'osdm help')\n";
+    "  --form-coefficients C,...  --uniform-form  --refine-singular N  --control greville|fit  --compact\n"
+    "  --max-faces N  --max-vertices N   (see 'osdm help')\n";
 
 /* The read limits of --max-faces / --max-vertices: one command runs per process, and
  * cli_load_mesh, called by every command after its options are parsed, reads them. */
@@ -140,6 +142,10 @@ int cli_parse_common(const char *cmd, int argc, char **argv, int *i, cli_options
         o->compact = 1;
         return 1;
     }
+    if (!strcmp(a, "--uniform-form")) {
+        o->uniform_form = 1;
+        return 1;
+    }
     if (!strcmp(a, "--control")) {
         if (!has) return cli_usage_error("%s: --control needs a value", cmd), -1;
         const char *v = argv[++*i];
@@ -181,6 +187,7 @@ osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spli
     so.compact = o->compact;
     if (o->control && !strcmp(o->control, "fit")) so.control_points = OSDM_CONTROL_FIT;
     if (o->refine_singular >= 0) so.singular_refinement = o->refine_singular;
+    so.uniform_form = o->uniform_form;
     so.threads = o->threads;
     if (o->knot_fraction > 0) so.knot_fraction = o->knot_fraction;
     if (o->num_form_coefficients > 0) {

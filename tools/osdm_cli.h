@@ -21,6 +21,7 @@ typedef struct cli_options {
     int compact;            /* --compact: no compiled evaluation cells (less memory, slower) */
     const char *control;    /* --control greville|fit, NULL if not given */
     int refine_singular;    /* --refine-singular N */
+    int uniform_form;       /* --uniform-form: the most uniform holomorphic form, no zero placement */
     double form_coefficients[64]; /* --form-coefficients c1,c2,...: explicit holomorphic form */
     int num_form_coefficients;
 } cli_options;

@@ -51,6 +51,8 @@ static void add_conformal(cJSON *o, const osdm_mesh *m, const osdm_spline *spl, 
         cJSON_AddNumberToObject(co, "angle_distortion_max", s->angle_distortion_max);
         cJSON_AddNumberToObject(co, "uniformity", s->uniformity);
         cJSON_AddNumberToObject(co, "flipped_faces", s->flipped_faces);
+        cJSON_AddStringToObject(co, "form", s->zeros_placed ? "zeros_placed" : "uniform");
+        cJSON_AddNumberToObject(co, "zero_site_score", s->zero_site_score);
         cJSON_AddItemToObject(co, "coefficients", cJSON_CreateDoubleArray(h->coefficients + s->coef_offset, 2 * s->genus));
         cJSON_AddItemToArray(conf, co);
         flipped += s->flipped_faces;

@@ -52,7 +52,7 @@ int cmd_uv(int argc, char **argv)
         return cli_fail(&err);
     }
     osdm_holomorphic_options ho = {OSDM_LAPLACIAN_AUTO, co.num_form_coefficients ? co.form_coefficients : NULL,
-                                   co.num_form_coefficients};
+                                   co.num_form_coefficients, co.uniform_form};
     if (osdm_holomorphic_compute(m, &hb, &ho, &h, &err)) {
         osdm_homology_free(&hb);
         osdm_mesh_destroy(m);
