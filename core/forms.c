@@ -200,10 +200,27 @@ static void face_image(const osdm_mesh *m, const double *omega, int t, double z[
     }
 }
 
-static int cmp_double(const void *a, const void *b)
+/* The k-th smallest of a[0 .. n) (a is reordered): quickselect, middle pivot. */
+static double kth_smallest(double *a, int n, int k)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
+    int lo = 0, hi = n - 1;
+    while (lo < hi) {
+        const double pivot = a[lo + (hi - lo) / 2];
+        int i = lo, j = hi;
+        while (i <= j) {
+            while (a[i] < pivot) ++i;
+            while (a[j] > pivot) --j;
+            if (i <= j) {
+                const double x = a[i];
+                a[i++] = a[j];
+                a[j--] = x;
+            }
+        }
+        if (k <= j) hi = j;
+        else if (k >= i) lo = i;
+        else break;
+    }
+    return a[k];
 }
 
 /* Classifies the face images of one component: a face counts as flipped (a zero of
@@ -222,8 +239,7 @@ static osdm_status classify_faces(const osdm_mesh *m, int comp, osdm_holomorphic
         face_image(m, out->omega, t, z);
         size[nfc++] = fmax(hypot(z[0][0], z[0][1]), fmax(hypot(z[1][0], z[1][1]), hypot(z[2][0], z[2][1])));
     }
-    qsort(size, (size_t)nfc, sizeof *size, cmp_double);
-    const double tiny = nfc ? 1e-6 * size[nfc / 2] : 0;
+    const double tiny = nfc ? 1e-6 * kth_smallest(size, nfc, nfc / 2) : 0;
     free(size);
     for (int t = 0; t < m->nf; ++t) {
         if (m->tri_comp[t] != comp) continue;
