@@ -210,6 +210,145 @@ static void test_shared_meshes(void **s)
     }
 }
 
+static osdm_mesh *load_shared(const char *name)
+{
+    char path[1024];
+    tm_shared_path(name, path, sizeof path);
+    osdm_mesh_arrays a;
+    osdm_error err = {0, ""};
+    if (osdm_read_off(path, NULL, &a, &err)) fail_msg("%s: %s", name, err.message);
+    osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
+    osdm_mesh *m = NULL;
+    if (osdm_mesh_create(&d, &m, &err)) fail_msg("%s: %s", name, err.message);
+    osdm_mesh_arrays_free(&a);
+    return m;
+}
+
+static int cmp_dbl(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The bend at each edge (dihedral angle / smaller height onto it) over its 95th percentile,
+ * computed here independently of zero_sites.c, and the worst over the zero sites of h (vertices
+ * of nonzero order, corners of flipped faces) of the largest bend in the site's star. */
+static double worst_site_bend(const osdm_mesh *m, const osdm_holomorphic *h)
+{
+    const int nh = 3 * m->nf;
+    double *bend = calloc((size_t)nh, sizeof *bend), *sorted = malloc(sizeof(double) * (size_t)nh);
+    int ns = 0;
+    for (int x = 0; x < nh; ++x) {
+        const int y = m->twin[x];
+        if (y < 0) continue;
+        double n[2][3], area[2];
+        for (int k = 0; k < 2; ++k) {
+            const int t = (k ? y : x) / 3;
+            const double *p = m->pos + 3 * m->tri[3 * t], *q = m->pos + 3 * m->tri[3 * t + 1], *r = m->pos + 3 * m->tri[3 * t + 2];
+            const double a[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, b[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+            const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+            const double l = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+            area[k] = l / 2;
+            for (int i = 0; i < 3; ++i) n[k][i] = c[i] / l;
+        }
+        const double *p = m->pos + 3 * m->tri[x], *q = m->pos + 3 * m->tri[3 * (x / 3) + (x % 3 + 1) % 3];
+        const double len = sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+        const double dot = n[0][0] * n[1][0] + n[0][1] * n[1][1] + n[0][2] * n[1][2];
+        bend[x] = acos(fmax(-1.0, fmin(1.0, dot))) / (2 * fmin(area[0], area[1]) / len);
+        if (x < y) sorted[ns++] = bend[x];
+    }
+    qsort(sorted, (size_t)ns, sizeof *sorted, cmp_dbl);
+    const double p95 = sorted[(int)(0.95 * (ns - 1))];
+    double worst = 0;
+    for (int v = 0; v < m->nv; ++v) {
+        int site = h->vertex_order[v] != 0;
+        double star = 0;
+        for (int t = 0; t < m->nf; ++t) {
+            if (m->tri[3 * t] != v && m->tri[3 * t + 1] != v && m->tri[3 * t + 2] != v) continue;
+            site |= h->face_flipped[t];
+            for (int c = 0; c < 3; ++c) star = fmax(star, bend[3 * t + c]);
+        }
+        if (site) worst = fmax(worst, star / p95);
+    }
+    free(bend);
+    free(sorted);
+    return worst;
+}
+
+/* Graph distance between vertices a and b (BFS), up to `cap`. */
+static int vertex_distance(const osdm_mesh *m, int a, int b, int cap)
+{
+    int *d = malloc(sizeof(int) * (size_t)m->nv), *q = malloc(sizeof(int) * (size_t)m->nv), head = 0, tail = 0;
+    for (int v = 0; v < m->nv; ++v) d[v] = -1;
+    d[a] = 0;
+    q[tail++] = a;
+    while (head < tail && d[b] < 0) {
+        const int v = q[head++];
+        if (d[v] >= cap) break;
+        for (int x = 0; x < 3 * m->nf; ++x)
+            if (m->tri[x] == v) {
+                const int u = m->tri[3 * (x / 3) + (x % 3 + 1) % 3];
+                if (d[u] < 0) {
+                    d[u] = d[v] + 1;
+                    q[tail++] = u;
+                }
+            }
+    }
+    const int r = d[b] < 0 ? cap + 1 : d[b];
+    free(d);
+    free(q);
+    return r;
+}
+
+/* Zero placement (forms.h): on 3holes.off the most uniform form puts a zero on a sharp bend
+ * (worst zero site > 1, here 5.5 x the 95th percentile edge), so another form is taken whose
+ * zeros bend at most half as much and lie at least 4 edges apart; eight.off's uniform form
+ * (0.26) is kept. Checked against an independent computation of the bend scores; the choice
+ * is deterministic and uniform_only restores the uniform form. */
+static void test_zero_placement(void **s)
+{
+    (void)s;
+    const char *names[] = {"3holes.off", "eight.off"};
+    for (int k = 0; k < 2; ++k) {
+        osdm_mesh *m = load_shared(names[k]);
+        osdm_homology hb;
+        osdm_error err = {0, ""};
+        assert_int_equal(osdm_homology_compute(m, &hb, &err), OSDM_OK);
+        osdm_holomorphic hu, hp, hp2;
+        osdm_holomorphic_options uo = {OSDM_LAPLACIAN_AUTO, NULL, 0, 1};
+        assert_int_equal(osdm_holomorphic_compute(m, &hb, &uo, &hu, &err), OSDM_OK);
+        assert_int_equal(osdm_holomorphic_compute(m, &hb, NULL, &hp, &err), OSDM_OK);
+        assert_int_equal(osdm_holomorphic_compute(m, &hb, NULL, &hp2, &err), OSDM_OK);
+        const double bu = worst_site_bend(m, &hu), bp = worst_site_bend(m, &hp);
+        print_message("%s: uniform form's worst zero site %.3f (uniformity %.3f); chosen %s: %.3f (uniformity %.3f)\n",
+                      names[k], bu, hu.stats[0].uniformity, hp.stats[0].zeros_placed ? "placed" : "uniform", bp,
+                      hp.stats[0].uniformity);
+        assert_int_equal(hu.stats[0].zeros_placed, 0);
+        assert_memory_equal(hp.coefficients, hp2.coefficients, sizeof(double) * (size_t)hp.ncoef);
+        assert_true(fabs(hp.stats[0].zero_site_score - bp) <= 1e-9 * bp);
+        int sum = 0;
+        for (int i = 0; i < hp.nsing; ++i) sum += hp.sing[i].order;
+        assert_int_equal(sum, 2 * m->comp[0].genus - 2);
+        if (k == 0) {
+            assert_true(bu > 1);
+            assert_int_equal(hp.stats[0].zeros_placed, 1);
+            assert_true(bp <= 0.5 * bu);
+            for (int i = 0; i < hp.nsing; ++i)
+                for (int j = i + 1; j < hp.nsing; ++j)
+                    assert_true(vertex_distance(m, hp.sing[i].vertex, hp.sing[j].vertex, 4) >= 4);
+        } else {
+            assert_true(bu <= 1);
+            assert_int_equal(hp.stats[0].zeros_placed, 0);
+            assert_memory_equal(hp.coefficients, hu.coefficients, sizeof(double) * (size_t)hp.ncoef);
+        }
+        osdm_holomorphic_free(&hu);
+        osdm_holomorphic_free(&hp);
+        osdm_holomorphic_free(&hp2);
+        osdm_homology_free(&hb);
+        osdm_mesh_destroy(m);
+    }
+}
+
 /* The remedy for obtuse triangles: the intrinsic Delaunay Laplacian (forms carried
  * through the flips) against the mesh's own cotangent weights on the same mesh. */
 static void test_laplacian_choice(void **s)
@@ -285,6 +424,7 @@ int main(void)
         cmocka_unit_test(test_two_components),
         cmocka_unit_test(test_genus0_refused),
         cmocka_unit_test(test_explicit_coefficients),
+        cmocka_unit_test(test_zero_placement),
         cmocka_unit_test(test_laplacian_choice),
         cmocka_unit_test(test_equilateral_metric),
     };

@@ -4,7 +4,8 @@
  * evaluable with partition of unity, the fills' rim figures (position gap, normal jump
  * across every edge of a fill face), derivatives against central differences there,
  * singular area <= 1 % with two rounds (reported beside the unrefined figure), and the
- * largest |H| in the disks reported against the surface's 95th percentile. */
+ * largest |H| in and near the disks against the surface's 95th percentile (two grids,
+ * spline_fillcheck.h; the coarse one's figure bounded as a regression check). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -59,6 +60,10 @@ static void check_refined(const char *name)
     assert_true(F.d2worst <= 1e-5);
     assert_true(F.dp <= 1e-9);
     assert_true(F.dn <= 1e-6);
+    /* Regression bound on the coarse grid's figure (1.55 / 1.02 / 2.17 x; 3holes was 14.1 x before
+     * zero placement, forms.h). Not issue 5's figure: the fine grid's, reported above, is 2.6 / 13 /
+     * 227 x in the disks (README, Status). */
+    assert_true(F.hmax_fill <= 3 * F.p95);
     st_free(&c);
     osdm_mesh_destroy(m);
 }
