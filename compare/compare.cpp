@@ -284,7 +284,7 @@ void osdm_compare_options_default(osdm_compare_options *o)
     o->isolation = 3;
     o->degree = 3;
     o->atlas = 0;
-    o->control = 0;
+    o->control = OSDM_CONTROL_FIT;
     o->threads = 0;
     o->edge_points = 5;
     o->bench_points = 100000;

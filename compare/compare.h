@@ -41,7 +41,7 @@ typedef struct osdm_compare_options {
     int isolation;            /* Loop feature-adaptive isolation level (default 3) */
     int degree;               /* spline degree, 2 or 3 (default 3) */
     int atlas;                /* osdm_atlas_kind (default auto) */
-    int control;              /* osdm_control_kind (default Greville) */
+    int control;              /* osdm_control_kind (default fit, as the library's) */
     int threads;              /* 0 = all */
     int edge_points;          /* smoothness points per interior edge (default 5) */
     int bench_points;         /* throughput point set size (default 100000) */

@@ -208,6 +208,7 @@ void osdm_spline_options_default(osdm_spline_options *opt)
     opt->atlas = OSDM_ATLAS_AUTO;
     opt->knot_fraction = OSDM_KNOTS_DEFAULT_FRACTION;
     opt->singular_refinement = OSDM_SPLINE_DEFAULT_SINGULAR_REFINEMENT;
+    opt->control_points = OSDM_CONTROL_FIT;
 }
 
 void osdm_spline_destroy(osdm_spline *s)

@@ -124,17 +124,20 @@ fi
 expect 1 "$OSDM" eval "$T/torus.spline" --coords "$T/coords" --degree 2
 [ "$(wc -l <"$T/err")" -eq 1 ] && grep -q 'saved spline (degree 3' "$T/err" || fail "--degree 2: $(cat "$T/err")"
 expect 1 "$OSDM" info "$T/torus.spline" --knot-fraction 0.1
-expect 1 "$OSDM" info "$T/torus.spline" --control fit
-grep -q -- '--control fit does not apply' "$T/err" || fail "--control fit on a Greville file: $(cat "$T/err")"
-# fitted control points: saved and loaded alike (the kind in OPTS), and a different surface
-expect 0 "$OSDM" build "$T/torus.obj" --control fit -o "$T/torusfit.spline"
-expect 0 "$OSDM" eval "$T/torusfit.spline" --coords "$T/coords"
-mv "$T/out" "$T/evalfit.saved"
-expect 0 "$OSDM" eval "$T/torus.obj" --control fit --coords "$T/coords"
-same "$T/out" "$T/evalfit.saved" "eval --control fit, saved against built"
-cmp -s "$T/out" "$T/eval.mesh" && fail "--control fit gives the Greville surface"
-expect 0 "$OSDM" info "$T/torusfit.spline" --json --control fit
-grep -q '"control_kind":[[:space:]]*"fit"' "$T/out" || fail "info of a fitted file: control_kind"
+expect 1 "$OSDM" info "$T/torus.spline" --control greville
+grep -q -- '--control greville does not apply' "$T/err" || fail "--control greville on a fitted file: $(cat "$T/err")"
+# Greville control points (the default is fit): saved and loaded alike (the kind in OPTS), and a
+# different surface
+expect 0 "$OSDM" build "$T/torus.obj" --control greville -o "$T/torusgv.spline"
+expect 0 "$OSDM" eval "$T/torusgv.spline" --coords "$T/coords"
+mv "$T/out" "$T/evalgv.saved"
+expect 0 "$OSDM" eval "$T/torus.obj" --control greville --coords "$T/coords"
+same "$T/out" "$T/evalgv.saved" "eval --control greville, saved against built"
+cmp -s "$T/out" "$T/eval.mesh" && fail "--control greville gives the fitted surface"
+expect 0 "$OSDM" info "$T/torusgv.spline" --json --control greville
+grep -q '"control_kind":[[:space:]]*"greville"' "$T/out" || fail "info of a Greville file: control_kind"
+expect 0 "$OSDM" info "$T/torus.spline" --json
+grep -q '"control_kind":[[:space:]]*"fit"' "$T/out" || fail "info of a default file: control_kind"
 expect 1 "$OSDM" info "$T/torus.obj" --control smooth
 expect 0 "$OSDM" build "$T/torus.obj" --degree 2 -o "$T/torus2.spline"
 expect 0 "$OSDM" eval "$T/torus2.spline" --coords "$T/coords"

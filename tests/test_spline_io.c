@@ -162,6 +162,8 @@ static void compare_splines(const saved_case *c, const osdm_spline *l, const dou
     a.seconds_homology = a.seconds_conformal = a.seconds_atlas = a.seconds_knots = a.seconds_control_net =
         a.seconds_patches = 0;
     b.seconds_patches = 0;
+    a.control_fitted = 0; /* a loaded spline does not know how many of its stencils were fitted */
+    assert_int_equal(b.control_fitted, 0);
     assert_memory_equal(&a, &b, sizeof a);
     /* evaluation at random points, all derivatives, bit for bit */
     double *ctrl1 = malloc(sizeof(double) * 3 * (size_t)ncp), *ctrl2 = malloc(sizeof(double) * 3 * (size_t)ncp);
@@ -661,7 +663,7 @@ static void test_validation(void **state)
         {off[5] + 16 + 4, ncp + 1, "control net counts"},      /* CNET ncp */
         {off[5] + 16 + 24 + 4, 7, "key of control point 0"},   /* key 0's id */
         {off[5] + 16 + 24 + 20 * (size_t)ncp + 4 * ((size_t)ncp + 1), nv, "control stencil index 0"},
-        {off[5] + 16 + 24 + 20 * (size_t)ncp + 4, 7, "control stencil offsets"},
+        {off[5] + 16 + 24 + 20 * (size_t)ncp + 4, -7, "control stencil offsets"},
         {off[6] + 16, nf + 1, "patch table counts"},           /* PTBL ncharts */
         {off[6] + 16, ncharts - 1, "section PTBL has"},        /* one chart less: the sizes disagree */
         {off[6] + 16 + 4, -1, "patch table counts"},           /* PTBL nfills */

@@ -302,7 +302,9 @@ static void test_fast_path(void **state)
     }
 }
 
-/* Chart-linear data (the developed atlas coordinates around a face) is reproduced exactly. */
+/* Chart-linear data (the developed atlas coordinates around a face) is reproduced exactly,
+ * on the faces whose control points' stencils all lie in the development (10 rings: the
+ * default, fitted stencils reach a few rings). */
 static void test_chart_linear_reproduction(void **state)
 {
     fixture *f = *state;
@@ -310,7 +312,7 @@ static void test_chart_linear_reproduction(void **state)
     for (int i = 0; i < 2; ++i) {
         st_spline *c = &f->sp[i];
         const osdm_atlas *a = osdm_spline_atlas(c->s);
-        const int nf = m->nf, nv = m->nv, D = 7;
+        const int nf = m->nf, nv = m->nv, D = 10;
         int *depth = malloc(sizeof(int) * (size_t)nf), *queue = malloc(sizeof(int) * (size_t)nf);
         osdm_rigid2 *map = malloc(sizeof *map * (size_t)nf);
         double *data = calloc((size_t)nv * 2, sizeof(double));

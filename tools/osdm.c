@@ -47,10 +47,10 @@ static const char usage_text[] =
     "  --refine-singular N       split the star of each zero of the holomorphic form 1-to-4, N times\n"
     "                            (the frames subdivided, the zeros kept): smaller singular disks\n"
     "                            (default 2; 0 = the unrefined domain)\n"
-    "  --control greville|fit    control points: the mesh at their Greville sites (default; hugs the\n"
-    "                            polyhedron, curvature spikes along its edges) or a moving-least-squares\n"
-    "                            fit through the nearby vertices (a fair surface; components with\n"
-    "                            singular points keep greville)\n"
+    "  --control greville|fit    control points: a moving-least-squares fit through the nearby vertices\n"
+    "                            (default: a fair surface; components with singular points keep\n"
+    "                            greville) or the mesh at their Greville sites (hugs the polyhedron,\n"
+    "                            curvature spikes along its edges)\n"
     "  --compact                 no compiled evaluation cells: about half the memory per patch,\n"
     "                            evaluation 2-3x slower (for very large meshes)\n"
     "  --max-faces N             refuse a mesh file with more than N faces (default 100000000),\n"
@@ -185,7 +185,7 @@ osdm_status cli_build_spline(const osdm_mesh *m, const cli_options *o, osdm_spli
     osdm_spline_options_default(&so);
     so.degree = o->degree;
     so.compact = o->compact;
-    if (o->control && !strcmp(o->control, "fit")) so.control_points = OSDM_CONTROL_FIT;
+    if (o->control) so.control_points = !strcmp(o->control, "fit") ? OSDM_CONTROL_FIT : OSDM_CONTROL_GREVILLE;
     if (o->refine_singular >= 0) so.singular_refinement = o->refine_singular;
     so.uniform_form = o->uniform_form;
     so.threads = o->threads;

@@ -75,7 +75,7 @@ typedef struct osdm_spline_options {
                                      up to rounding (the cells' core polynomial vs the recurrence).
                                      0 (default): cells up to OSDM_SPLINE_CELLS_MAX_FACES faces,
                                      none above (a 10^6-face mesh would need ~30 GB with them) */
-    osdm_control_kind control_points; /* default OSDM_CONTROL_GREVILLE */
+    osdm_control_kind control_points; /* default OSDM_CONTROL_FIT (Greville where it does not apply) */
     int uniform_form;             /* holomorphic atlas: 1 takes the most uniform form wherever its zeros
                                      fall; 0 (default) moves the zeros off sharp bends of the mesh
                                      when the uniform form puts one there (zero placement, see
