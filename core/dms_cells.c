@@ -21,6 +21,7 @@
 #define CELLS_ID_BITS 28
 #define CELLS_ID_MASK ((1u << CELLS_ID_BITS) - 1u)
 #define CELLS_UV_TOL 1e-12
+#define CELLS_AXIS_MIN 1e-5 /* a polygon edge shorter than this times its distance to a triangle is no separating axis */
 
 /* Cost model, in units of one recurrence step (about 3 ns): what one point of
  * a leaf costs, and what a byte of compiled data is worth. */
@@ -211,6 +212,14 @@ static int k0_classify(const double *p, unsigned mask, const double *X, int nX, 
             const double *a = X + 2 * k, *b = X + 2 * ((k + 1) % nX);
             double ex = b[0] - a[0], ey = b[1] - a[1];
             double tol = margin * (fabs(ex) + fabs(ey));
+            /* An edge much shorter than its distance to the corners has a direction made of
+             * the rounding of X (the clipped square's sliver edges at u + v = 1 are ~1e-12 of
+             * the face: on a face 500 times smaller than its chart coordinates their direction
+             * is off by a few percent) and would drop live nodes: not an axis then (skipping
+             * one only keeps a node that evaluation then tests exactly). */
+            double dmax = 0;
+            for (int c = 0; c < 3; ++c) dmax = fmax(dmax, fabs(p[2 * c] - a[0]) + fabs(p[2 * c + 1] - a[1]));
+            if (!(fabs(ex) + fabs(ey) > CELLS_AXIS_MIN * dmax)) continue;
             int out = 1;
             for (int c = 0; c < 3 && out; ++c)
                 if (!(ex * (p[2 * c + 1] - a[1]) - ey * (p[2 * c] - a[0]) < -tol)) out = 0;
