@@ -7,8 +7,7 @@
 # runs on the small open and genus-0 ones (where the build has it), on face.off also with
 # --control fit (spline_control "fit", 99th percentile of |H| below half the Greville one).
 # Then the single cone of genus >= 2 with --atlas cone (eight.off: one singular point of
-# angle 6 pi; fertility.off: refused, exit 3, one line: its spline is not continuous near
-# the 14 pi cone yet).
+# angle 6 pi; fertility.off: one of 14 pi, every face evaluable, singular area <= 1 %).
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
 OSDM=$1
 MESHES=$2
@@ -91,11 +90,16 @@ tr -d ' \t\n' <"$T/info" | grep -q '"singular_points":\[{"vertex":[0-9]*,"order"
 err=$(num cone_angle_error "$T/info")
 awk -v e="$err" 'BEGIN { exit !(e < 1e-8) }' || fail "eight --atlas cone: cone angle error $err"
 [ "$(num patches "$T/info")" = "$(num faces "$T/info")" ] || fail "eight --atlas cone: faces not evaluable"
-# fertility.off (genus 4): the flat metric with one cone of 14 pi solves (test_conemetric), but the
-# spline near the cone is not continuous yet: refused with exit 3 and one line, never cracks
-"$OSDM" info "$MESHES/fertility.off" --atlas cone --json --no-timings >"$T/info" 2>"$T/err"
-rc=$?
-[ "$rc" -eq 3 ] || fail "fertility --atlas cone: exit $rc, expected 3"
-[ "$(wc -l <"$T/err")" -eq 1 ] && grep -q 'cone of 14 pi at vertex [0-9]*: the spline is not continuous' "$T/err" ||
-    fail "fertility --atlas cone: message: $(cat "$T/err")"
+# fertility.off (genus 4): one cone of 14 pi, exactly one singular point, every face evaluable,
+# a singular area of at most 1 % (its build checks the spline continuous within 3 rings of the cone)
+"$OSDM" info "$MESHES/fertility.off" --atlas cone --json --no-timings >"$T/info" 2>"$T/err" ||
+    fail "fertility --atlas cone: $(cat "$T/err")"
+tr -d ' \t\n' <"$T/info" |
+    grep -q '"singular_points":\[{"vertex":[0-9]*,"order":6,"cone_angle":43.98229715[0-9]*,"component":0,"position":\[[^]]*\]}\]' ||
+    fail "fertility --atlas cone: one singular point of order 6, angle 14 pi expected"
+err=$(num cone_angle_error "$T/info")
+awk -v e="$err" 'BEGIN { exit !(e < 1e-8) }' || fail "fertility --atlas cone: cone angle error $err"
+[ "$(num patches "$T/info")" = "$(num faces "$T/info")" ] || fail "fertility --atlas cone: faces not evaluable"
+area=$(num singular_area_fraction "$T/info")
+awk -v a="$area" 'BEGIN { exit !(a > 0 && a <= 0.01) }' || fail "fertility --atlas cone: singular area $area"
 exit 0

@@ -4,10 +4,9 @@
 # 4 pi, the cone atlas with exactly one of angle 6 pi (to 1e-8); the two surfaces differ
 # (Hausdorff distance between them well above zero, below 0.005 of the diagonal), the
 # singular areas and the curvature near the singular points are reported, the report has
-# its section and both renders. fertility.off (genus 4): the cone atlas fails (its flat
-# metric solves, but the spline near the 14 pi cone is not continuous: the build refuses it),
-# its figures and the distances are null, atlas_pair_error and stderr carry the library's
-# one-line reason, the exit status is 3; the holomorphic side is still measured. A mesh with boundary is refused (exit 2). Small sizes throughout.
+# its section and both renders. fertility.off (genus 4): both sides measured, the cone atlas
+# with exactly one cone of 14 pi, every face evaluable on both, the surfaces close (Hausdorff
+# below 0.01 of the diagonal). A mesh with boundary is refused (exit 2). Small sizes throughout.
 # Builds without OpenSubdiv / Embree have no compare: nothing to check there.
 # Arguments: $1 the osdm program, $2 the shared meshes directory, $3 the source directory.
 OSDM=$1
@@ -66,24 +65,28 @@ for f in atlas_holomorphic.png atlas_cone.png atlas_distance.png; do
 done
 grep -q 'atlas pair (--cone-vs-holomorphic)' "$T/out" || fail "text table: no atlas pair rows"
 
-# fertility.off: the cone atlas fails; the holomorphic side is still measured
+# fertility.off (genus 4): both sides measured, the cone atlas with one cone of 14 pi
 "$OSDM" compare "$MESHES/fertility.off" --cone-vs-holomorphic --json --samples 500 --rate 1 --no-bench \
     --edge-points 1 >"$T/f.json" 2>"$T/err"
 rc=$?
 J=$T/f.json
-[ "$rc" -eq 3 ] || fail "fertility.off: exit $rc, expected 3: $(cat "$T/err")"
-[ "$(wc -l <"$T/err")" -eq 1 ] || fail "fertility.off: one line on stderr expected: $(cat "$T/err")"
-grep -q '^osdm: error: cone atlas: spline: cone of 14 pi at vertex [0-9]*: the spline is not continuous' "$T/err" ||
-    fail "fertility.off: stderr: $(cat "$T/err")"
-[ "$(val atlas_pair_status "$J")" = numerical ] || fail "fertility.off: atlas_pair_status $(val atlas_pair_status "$J")"
-val atlas_pair_error "$J" | grep -q '^cone atlas: spline: cone of 14 pi' || fail "fertility.off: atlas_pair_error"
-for k in hausdorff rms singular_points_cone singular_area_fraction_cone abs_mean_curvature_max_near_singular_cone; do
-    [ "$(val atlas_pair_$k "$J")" = null ] || fail "fertility.off: atlas_pair_$k should be null"
-done
-check "$(val atlas_pair_built_cone "$J")" 'x == 0' "fertility.off: cone spline not built"
+[ "$rc" -eq 0 ] || fail "fertility.off: exit $rc: $(cat "$T/err")"
+[ "$(val atlas_pair_status "$J")" = ok ] || fail "fertility.off: atlas_pair_status $(val atlas_pair_status "$J")"
+check "$(val atlas_pair_built_cone "$J")" 'x == 1' "fertility.off: cone spline built"
 check "$(val atlas_pair_built_holomorphic "$J")" 'x == 1' "fertility.off: holomorphic spline built"
+check "$(val atlas_pair_singular_points_cone "$J")" 'x == 1' "fertility.off: cone atlas: 1 singular point"
+check "$(val atlas_pair_cone_angles_cone "$J")" 'x - 14 * atan2(0, -1) < 1e-8 && 14 * atan2(0, -1) - x < 1e-8' \
+    "fertility.off: cone angle 14 pi"
+check "$(val atlas_pair_cone_angle_error_cone "$J")" 'x + 0 == x && x < 1e-8' "fertility.off: the atlas realises the cone angle"
 check "$(val atlas_pair_singular_points_holomorphic "$J")" 'x == 6' "fertility.off: holomorphic atlas: 6 singular points"
+for s in holomorphic cone; do
+    check "$(val atlas_pair_evaluable_faces_$s "$J")" 'x == 9000' "fertility.off: every face evaluable ($s)"
+    check "$(val atlas_pair_normal_jump_max_$s "$J")" 'x + 0 == x && x < 1e-6' "fertility.off: normal jump ($s)"
+done
+check "$(val atlas_pair_singular_area_fraction_cone "$J")" 'x > 0 && x <= 0.01' "fertility.off: singular area (cone)"
 check "$(val atlas_pair_singular_area_fraction_holomorphic "$J")" 'x > 0 && x < 0.05' "fertility.off: singular area (holomorphic)"
+# about 2.6e-3 of the diagonal at these sizes (largest near the cone)
+check "$(val atlas_pair_hausdorff "$J")" 'x > 1e-4 && x < 1e-2' "fertility.off: Hausdorff holomorphic <-> cone / diag"
 check "$(val hausdorff_spline_loop "$J")" 'x > 0 && x < 0.05' "fertility.off: spline <-> Loop still measured"
 
 # a mesh with boundary has no such pair: exit 2, one line
