@@ -21,7 +21,6 @@
 #define CELLS_ID_BITS 28
 #define CELLS_ID_MASK ((1u << CELLS_ID_BITS) - 1u)
 #define CELLS_UV_TOL 1e-12
-#define CELLS_AXIS_MIN 1e-5 /* a polygon edge shorter than this times its distance to a triangle is no separating axis */
 
 /* Cost model, in units of one recurrence step (about 3 ns): what one point of
  * a leaf costs, and what a byte of compiled data is worth. */
@@ -187,10 +186,18 @@ static int ensure_lists(osdm_dms_cells_scratch *s, int nodes, int tops)
 /* ------------------------------------------------------------------ classification */
 
 /* Degree-0 node (corners p, counter-clockwise) against the convex polygon X
- * (nX points, counter-clockwise; nX = 1: a point). Returns 0 when the closed
- * triangle misses the polygon by more than the margin, else 1 with *nm the
- * edges of `mask` that do not keep the whole polygon strictly inside. */
-static int k0_classify(const double *p, unsigned mask, const double *X, int nX, double margin, unsigned *nm)
+ * (nX points, counter-clockwise; nX = 1: a point) whose edge k runs from X[k] in
+ * the direction D[k] (any length; D may be NULL for nX < 3). Returns 0 when the
+ * closed triangle misses the polygon by more than the margin, else 1 with *nm the
+ * edges of `mask` that do not keep the whole polygon strictly inside.
+ * The directions come from the cell's (u, v) edges through the face's Jacobian,
+ * not from differences of X: the clipped square has sliver edges (~1e-12 of the
+ * face, where a corner lies within CELLS_UV_TOL of u + v = 1) whose X difference
+ * is mostly rounding when the face is small against its chart coordinates
+ * (fertility's faces next to its 14 pi cone: 500 times), and such an axis
+ * dropped live nodes. */
+static int k0_classify(const double *p, unsigned mask, const double *X, const double *D, int nX, double margin,
+                       unsigned *nm)
 {
     unsigned m = 0;
     for (int e = 0; e < 3; ++e) {
@@ -209,17 +216,9 @@ static int k0_classify(const double *p, unsigned mask, const double *X, int nX, 
     }
     if (m && nX >= 3)
         for (int k = 0; k < nX; ++k) { /* the polygon's edges as separating axes */
-            const double *a = X + 2 * k, *b = X + 2 * ((k + 1) % nX);
-            double ex = b[0] - a[0], ey = b[1] - a[1];
+            const double *a = X + 2 * k;
+            double ex = D[2 * k], ey = D[2 * k + 1];
             double tol = margin * (fabs(ex) + fabs(ey));
-            /* An edge much shorter than its distance to the corners has a direction made of
-             * the rounding of X (the clipped square's sliver edges at u + v = 1 are ~1e-12 of
-             * the face: on a face 500 times smaller than its chart coordinates their direction
-             * is off by a few percent) and would drop live nodes: not an axis then (skipping
-             * one only keeps a node that evaluation then tests exactly). */
-            double dmax = 0;
-            for (int c = 0; c < 3; ++c) dmax = fmax(dmax, fabs(p[2 * c] - a[0]) + fabs(p[2 * c + 1] - a[1]));
-            if (!(fabs(ex) + fabs(ey) > CELLS_AXIS_MIN * dmax)) continue;
             int out = 1;
             for (int c = 0; c < 3 && out; ++c)
                 if (!(ex * (p[2 * c + 1] - a[1]) - ey * (p[2 * c] - a[0]) < -tol)) out = 0;
@@ -231,8 +230,9 @@ static int k0_classify(const double *p, unsigned mask, const double *X, int nX, 
 
 static int popcount3(unsigned m) { return (int)(m & 1u) + (int)((m >> 1) & 1u) + (int)((m >> 2) & 1u); }
 
-/* C = the nodes of P live on the polygon X. */
-static void classify(osdm_dms_cells_scratch *s, const cell_list *P, const double *X, int nX, cell_list *C)
+/* C = the nodes of P live on the polygon X (edge directions D, as k0_classify). */
+static void classify(osdm_dms_cells_scratch *s, const cell_list *P, const double *X, const double *D, int nX,
+                     cell_list *C)
 {
     const osdm_dms_domain *d = s->d;
     const uint32_t cur = next_stamp(s);
@@ -256,7 +256,7 @@ static void classify(osdm_dms_cells_scratch *s, const cell_list *P, const double
             continue;
         double p[7];
         dms_node_coefs(d->knots, d->nodes + id, p);
-        if (!k0_classify(p, mask, X, nX, s->margin, &nm)) continue;
+        if (!k0_classify(p, mask, X, D, nX, s->margin, &nm)) continue;
         C->k0[C->n0++] = id | (uint32_t)nm << CELLS_ID_BITS;
         s->stamp[id] = cur;
         if (nm) {
@@ -385,16 +385,22 @@ static int32_t build_cell(osdm_dms_cells_scratch *s, double u0, double v0, doubl
             ++np;
         }
     }
-    double X[10], area = 0.0;
+    double X[10], D[10], area = 0.0;
+    const double *q = s->q;
     for (int k = 0; k < np; ++k) {
-        uv_to_x(s->q, uvp[2 * k], uvp[2 * k + 1], X + 2 * k);
+        uv_to_x(q, uvp[2 * k], uvp[2 * k + 1], X + 2 * k);
         const double *a = uvp + 2 * k, *b = uvp + 2 * ((k + 1) % np);
         area += a[0] * b[1] - a[1] * b[0];
+        /* the edge's direction: its (u, v) difference (exact for the square's and nearly so
+         * for the clip's edges) through the Jacobian */
+        const double du = b[0] - a[0], dv = b[1] - a[1];
+        D[2 * k] = du * (q[2] - q[0]) + dv * (q[4] - q[0]);
+        D[2 * k + 1] = du * (q[3] - q[1]) + dv * (q[5] - q[1]);
     }
     const double w = area; /* (2 * area) / (2 * area of the uv triangle = 1) */
     if (np < 3) return INT32_MIN;
     cell_list *C = &s->lv[1 + depth];
-    classify(s, P, X, np, C);
+    classify(s, P, X, D, np, C);
     const int core = is_core(s, C);
     const double jleaf = w * leaf_time(C, core) + COST_PER_BYTE * leaf_bytes(C, core);
     /* split when the children could plausibly pay: at most half the time saved, children
@@ -473,7 +479,7 @@ osdm_status osdm_dms_cells_create(const osdm_dms_domain *d, int nfaces, const in
         double x[2];
         uv_to_x(q, core_uv[0], core_uv[1], x);
         cell_list *C = &s->lv[1];
-        classify(s, R, x, 1, C);
+        classify(s, R, x, NULL, 1, C);
         if (C->ntest == 0) {
             s->has_core = 1;
             s->ncore0 = C->n0;

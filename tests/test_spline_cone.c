@@ -152,9 +152,10 @@ static void test_fertility(void **state)
     (void)state;
     /* Once refused ("not continuous near it", gaps up to 5.6e-3 of the diagonal at refined
      * vertices next to the cone): the compiled cells of three faces 500 times smaller than
-     * their chart coordinates dropped live degree-0 nodes (dms_cells.c: a sliver edge of the
-     * clipped cell used as a separating axis). The build's own check (3 rings, 1e-9 of the
-     * diagonal) passes now; the fill's rim and the cells are checked here. */
+     * their chart coordinates dropped live degree-0 nodes (dms_cells.c: a sliver edge of a
+     * clipped cell, its direction the rounding of its ends, used as a separating axis). The
+     * build's own check (3 rings, 1e-9 of the diagonal) passes now; the fill's rim and the
+     * cells are checked here. */
     st_spline c;
     const fill_figures F = check_cone("fertility.off", 4, 1e-9, 1e-6, 0.01, &c);
     (void)F;
