@@ -8,7 +8,8 @@
  * graph walk's arithmetic, so the agreement asked for (1e-12) is loose; the
  * fast path (the core polynomial, now also on compiled core cells) is held to
  * the same bound. Also: every patch is compiled, and most points go through
- * the compiled cells. */
+ * the compiled cells; and a patch on a face tiny against its coordinates, built
+ * straight on a DMS domain (test_small_far_face). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -188,12 +189,127 @@ static void test_compact(void **state)
     osdm_mesh_destroy(m);
 }
 
+/* A patch whose face is tiny against its coordinates (side 1e-3 at (7, 7): fertility's faces
+ * next to its 14 pi cone are 500 times smaller than theirs) and thin (height 0.09 of the
+ * side), built straight on a DMS domain (a jittered triangular grid squashed in y, generic
+ * knot clouds of radius 0.15 of the height): the compiled cells of every interior face's
+ * ring against the graph walk, at random points and at points near u + v = 1 and the
+ * corners (where a cell clipped at u + v = 1 + 1e-12 has sliver edges, whose direction
+ * once came from the rounding of their ends and dropped live nodes: differences up to
+ * 0.75 here). */
+static void test_small_far_face(void **state)
+{
+    (void)state;
+    enum { G = 7, NV = G * G, N = 3 };
+    const double h = 1e-3, ox = 7.0, oy = 7.0, SQ = 0.1; /* thin faces, as fertility's */
+    double verts[2 * NV], knots[2 * NV * N];
+    st_rng r = {99};
+    for (int j = 0; j < G; ++j)
+        for (int i = 0; i < G; ++i) {
+            const int v = j * G + i;
+            double a, b;
+            st_rnd_uv(&r, 0.0, &a, &b);
+            verts[2 * v] = ox + h * (i + 0.5 * j + 0.1 * (a - 0.25));
+            verts[2 * v + 1] = oy + SQ * h * (0.8660254037844386 * j + 0.1 * (b - 0.25));
+            for (int k = 0; k < N; ++k) {
+                const double th = 0.37 + 2.0943951023931953 * k + 0.61 * v;
+                knots[2 * (v * N + k)] = verts[2 * v] + 0.15 * SQ * h * cos(th);
+                knots[2 * (v * N + k) + 1] = verts[2 * v + 1] + 0.15 * SQ * h * sin(th);
+            }
+        }
+    int tri[6 * (G - 1) * (G - 1)], nf = 0;
+    for (int j = 0; j + 1 < G; ++j)
+        for (int i = 0; i + 1 < G; ++i) {
+            const int a = j * G + i, b = a + 1, c = a + G, d = c + 1;
+            tri[3 * nf] = a, tri[3 * nf + 1] = b, tri[3 * nf + 2] = c, ++nf;
+            tri[3 * nf] = b, tri[3 * nf + 1] = d, tri[3 * nf + 2] = c, ++nf;
+        }
+    osdm_dms_desc desc = {N, NV, verts, nf, tri, knots};
+    osdm_dms_domain *d = NULL;
+    osdm_dms_workspace *ws = NULL;
+    osdm_dms_cells_scratch *sc = NULL;
+    osdm_error err;
+    assert_int_equal(osdm_dms_domain_create(&desc, &d, &err), OSDM_OK);
+    assert_int_equal(osdm_dms_workspace_create(d, &ws, &err), OSDM_OK);
+    assert_int_equal(osdm_dms_cells_scratch_create(osdm_dms_num_nodes(d), &sc, &err), OSDM_OK);
+    const int nc = osdm_dms_num_coefs(N);
+    double *walk = malloc(sizeof(double) * 6 * (size_t)nf * nc), *vals = malloc(sizeof(double) * 6 * (size_t)nf * nc);
+    assert_non_null(walk);
+    assert_non_null(vals);
+    double worst = 0;
+    long points = 0;
+    int faces_checked = 0;
+    for (int f = 0; f < nf; ++f) {
+        int ring[64], nr = 0, interior = 1;
+        for (int k = 0; k < 3; ++k) {
+            const int v = tri[3 * f + k], i = v % G, j = v / G;
+            interior &= i > 0 && j > 0 && i + 1 < G && j + 1 < G;
+        }
+        if (!interior) continue;
+        ring[nr++] = f;
+        for (int g = 0; g < nf; ++g) {
+            int shares = 0;
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) shares |= tri[3 * g + a] == tri[3 * f + b];
+            if (shares && g != f) ring[nr++] = g;
+        }
+        double q[6];
+        for (int k = 0; k < 3; ++k) {
+            q[2 * k] = verts[2 * tri[3 * f + k]];
+            q[2 * k + 1] = verts[2 * tri[3 * f + k] + 1];
+        }
+        osdm_dms_cells *c = NULL;
+        assert_int_equal(osdm_dms_cells_create(d, nr, ring, q, NULL, NULL, sc, &c, &err), OSDM_OK);
+        assert_non_null(c);
+        ++faces_checked;
+        for (int i = 0; i < 400; ++i) {
+            double u, v;
+            st_rnd_uv(&r, 0.0, &u, &v);
+            if (i % 4 == 1) { /* within 1e-9 of u + v = 1 */
+                const double t = u + v > 0 ? u / (u + v) : 0.5;
+                u = t * (1 - 1e-9 * v);
+                v = (1 - t) * (1 - 1e-9 * v);
+            } else if (i % 4 == 2) { /* near corner 1 or 2 */
+                if (i % 8 == 2) u = 1 - 0.05 * u - 0.05 * v, v *= 0.05 * (1 - u);
+                else v = 1 - 0.05 * u - 0.05 * v, u *= 0.05 * (1 - v);
+            }
+            int kind;
+            const int leaf = osdm_dms_cells_locate(c, u, v, &kind);
+            if (leaf < 0) continue;
+            const double l0 = 1 - u - v, x[2] = {l0 * q[0] + u * q[2] + v * q[4], l0 * q[1] + u * q[3] + v * q[5]};
+            assert_int_equal(osdm_dms_eval_faces(d, nr, ring, x, 0, walk, ws, &err), OSDM_OK);
+            const uint16_t *top;
+            int ntop;
+            osdm_dms_cells_eval(d, c, leaf, x, 0, vals, &top, &ntop, ws);
+            double mx = 1;
+            for (int k = 0; k < nr * nc; ++k) mx = fmax(mx, fabs(walk[6 * k]));
+            for (int k = 0; k < ntop; ++k) { /* listed: as the walk; then cleared */
+                const int ib = (top[k] >> 6) * nc + (top[k] & 63);
+                worst = fmax(worst, fabs(vals[6 * k] - walk[6 * ib]) / mx);
+                walk[6 * ib] = 0;
+            }
+            for (int k = 0; k < nr * nc; ++k) worst = fmax(worst, fabs(walk[6 * k]) / mx); /* unlisted: 0 */
+            ++points;
+        }
+        osdm_dms_cells_destroy(c);
+    }
+    print_message("small far faces: %d patches, %ld points, cells vs graph walk %.3g\n", faces_checked, points, worst);
+    assert_true(faces_checked > 20 && points > 8000);
+    assert_true(worst <= TOL);
+    free(walk);
+    free(vals);
+    osdm_dms_cells_scratch_destroy(sc);
+    osdm_dms_workspace_destroy(ws);
+    osdm_dms_domain_destroy(d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_torus),
         cmocka_unit_test(test_eight),
         cmocka_unit_test(test_compact),
+        cmocka_unit_test(test_small_far_face),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
