@@ -62,6 +62,8 @@
 #define OSDM_FILL_SMOOTHING 1e-2     /* weight of the thin-plate term in the fill's fit */
 #define OSDM_FILL_WIDE_RATIO 1.45    /* a wide fill's band r2 / r1 wanted: else one more ring */
 #define OSDM_FILL_MIN_RATIO 1.4      /* and accepted (else the narrow fill) */
+#define OSDM_FILL_RINGS 2            /* rings a wide fill may take around the star */
+#define OSDM_FILL_MAX_RINGS 4        /* the same for a flat-metric cone (osdm_patch_options.wide_cones) */
 
 /* A cone vertex and its star, faces in counter-clockwise order. */
 typedef struct osdm_cone {

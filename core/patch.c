@@ -766,11 +766,13 @@ static int index_of(const int *list, int n, int x)
  * the ring around it (faces sharing a vertex with the star) is made of ordinary unclaimed
  * patches, the ring too, with the blend band between the star's outer corners and the
  * ring's outer boundary ("wide" fill: the spline inside a cone's star is poorly shaped,
- * so the fill replaces all of it and blends where the spline is good). Otherwise the star
- * alone with the band at [OSDM_FILL_R1, OSDM_FILL_R2] rho_z. Returns the count (at most cap),
- * or -1 when the star is not all evaluable. */
+ * so the fill replaces all of it and blends where the spline is good), ring after ring
+ * (at most max_rings) until the band is OSDM_FILL_WIDE_RATIO wide; past OSDM_FILL_RINGS
+ * rings the band is the outer OSDM_FILL_WIDE_RATIO of the fill (the rings inside are the
+ * uneven ones). Otherwise the star alone with the band at [OSDM_FILL_R1, OSDM_FILL_R2]
+ * rho_z. Returns the count (at most cap), or -1 when the star is not all evaluable. */
 static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const osdm_atlas *a, int ci, double rho,
-                           const unsigned char *claimed, int *faces, osdm_fill_geom *g, int cap)
+                           int max_rings, const unsigned char *claimed, int *faces, osdm_fill_geom *g, int cap)
 {
     if (cap > 1024) cap = 1024;
     const osdm_cones *C = &t->cones;
@@ -801,9 +803,9 @@ static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const 
         ref[i] = (c + 1) % 3;
         th[i] = C->theta[cz->off + i];
     }
-    int best = nstar;
+    int best = nstar, best_ring = 0;
     double best_r2 = 0;
-    for (int ring = 1, lo = 0; ring <= 2; ++ring) {
+    for (int ring = 1, lo = 0; ring <= max_rings; ++ring) {
         const int hi = n;
         int ok = 1;
         for (int progress = 1; progress && ok;) {
@@ -872,12 +874,15 @@ static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const 
             }
         }
         best = n;
+        best_ring = ring;
         best_r2 = 0.98 * rmin;
         if (best_r2 >= OSDM_FILL_WIDE_RATIO * 1.02 * rmax) break;
         lo = hi;
     }
-    const double r1 = 1.02 * rmax, r2 = best_r2;
+    const double r2 = best_r2;
+    double r1 = 1.02 * rmax;
     if (!(r2 > OSDM_FILL_MIN_RATIO * r1)) return nstar;
+    if (best_ring > OSDM_FILL_RINGS) r1 = fmax(r1, r2 / OSDM_FILL_WIDE_RATIO);
     n = best;
     for (int i = nstar; i < n; ++i) {
         /* atlas frame -> chart frame (rigid, from the first edge) */
@@ -975,7 +980,7 @@ static void drop_lost_patches(osdm_patch_table *t)
  * coefficients instead of the fit (after checking that they are for the same cones and
  * control points). */
 static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
-                               const osdm_patch_saved *saved, osdm_error *err)
+                               const osdm_patch_options *opt, const osdm_patch_saved *saved, osdm_error *err)
 {
     const osdm_cones *C = &t->cones;
     const int nm = OSDM_FILL_NMONO;
@@ -1015,7 +1020,10 @@ static osdm_status build_fills(osdm_patch_table *t, const osdm_mesh *m, const os
     for (int ci = 0; ci < C->ncones && !st; ++ci) {
         const osdm_cone *cz = &C->cone[ci];
         const double rho = k->rho[cz->vertex];
-        const int nff = cone_fill_faces(t, m, a, ci, rho, claimed, ffaces, fgeom, FCAP);
+        int max_rings = OSDM_FILL_RINGS;
+        for (int i = 0; opt && opt->wide_cones && i < opt->nwide_cones; ++i)
+            if (opt->wide_cones[i] == cz->vertex) max_rings = OSDM_FILL_MAX_RINGS;
+        const int nff = cone_fill_faces(t, m, a, ci, rho, max_rings, claimed, ffaces, fgeom, FCAP);
         if (nff < 0) {
             for (int i = 0; i < cz->nfaces; ++i) {
                 int f = C->face[cz->off + i];
@@ -1577,7 +1585,7 @@ patches_done:
             st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
             goto done;
         }
-    if ((st = build_fills(out, m, a, k, saved, err))) goto done;
+    if ((st = build_fills(out, m, a, k, opt, saved, err))) goto done;
     if (!(opt && opt->no_cells) && (st = osdm_patch_cells_build(out, nt, saved ? saved->chart_cells_bytes : NULL, err)))
         goto done;
 done:

@@ -127,6 +127,13 @@ typedef struct osdm_patch_options {
     int chart_faces;        /* <= 0: OSDM_PATCH_DEFAULT_CHART_FACES */
     int threads;            /* construction threads, 0 = all */
     int no_cells;           /* 1: no compiled cells (patch_cells.c): less memory, slower evaluation */
+    /* Cone vertices whose fill may take up to OSDM_FILL_MAX_RINGS rings around the star
+     * instead of OSDM_FILL_RINGS (the flat cone metric's genus >= 2 cones: fertility.off's
+     * 14 pi cone needs 4, its first rings being too uneven for a band); beyond the
+     * OSDM_FILL_RINGS-th ring the band is the outer r2 / OSDM_FILL_WIDE_RATIO .. r2 of the
+     * fill, so that the uneven inner rings take the fill polynomial alone. NULL: none. */
+    const int *wide_cones;
+    int nwide_cones;
 } osdm_patch_options;
 
 typedef struct osdm_patch_table {

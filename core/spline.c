@@ -800,6 +800,21 @@ static osdm_status compose_stencils(osdm_spline *s, osdm_error *err)
  * child's land in it. */
 static osdm_status build_face_lists(osdm_spline *s, osdm_error *err);
 
+/* The patch options' wide_cones: the vertices of the flat metric's cones (order >= 1, not the
+ * poles), whose fills may take more rings (patch.h); *out is NULL when there are none. */
+static osdm_status wide_cone_list(const osdm_spline *s, int **out, int *n, osdm_error *err)
+{
+    *out = NULL;
+    *n = 0;
+    int k = 0;
+    for (int i = 0; i < s->ncones; ++i) k += s->cones[i].order >= 1;
+    if (!k) return OSDM_OK;
+    if (!(*out = malloc(sizeof(int) * (size_t)k))) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int i = 0; i < s->ncones; ++i)
+        if (s->cones[i].order >= 1) (*out)[(*n)++] = s->cones[i].vertex;
+    return OSDM_OK;
+}
+
 osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options *opt, osdm_spline **out,
                                osdm_error *err)
 {
@@ -877,8 +892,14 @@ osdm_status osdm_spline_create(const osdm_mesh *mesh, const osdm_spline_options 
     if (s->control_kind == OSDM_CONTROL_FIT && (st = fit_control_points(s, mesh, err))) goto fail;
     if (s->dm->nv > mesh->nv && (st = compose_stencils(s, err))) goto fail;
     double t5 = now_s();
-    osdm_patch_options po = {o.chart_faces, o.threads, o.compact != 0 || mesh->nf > OSDM_SPLINE_CELLS_MAX_FACES};
-    if ((st = osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err))) goto fail;
+    osdm_patch_options po = {o.chart_faces, o.threads, o.compact != 0 || mesh->nf > OSDM_SPLINE_CELLS_MAX_FACES,
+                             NULL, 0};
+    int *wide = NULL;
+    if ((st = wide_cone_list(s, &wide, &po.nwide_cones, err))) goto fail;
+    po.wide_cones = wide;
+    st = osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err);
+    free(wide);
+    if (st) goto fail;
     if ((st = osdm_poles_create(s->base, s->dm, &s->at, &s->pt, s->pole_vertex, s->npoles, &s->poles, NULL, err)))
         goto fail;
     if (s->rm && ((st = osdm_facemap_create(&s->ref, &s->fm, err)) || (st = build_face_lists(s, err)))) goto fail;
@@ -1276,9 +1297,14 @@ osdm_status osdm_spline_assemble(osdm_spline_parts *p, int threads, osdm_spline 
         s->base = s->rm;
     }
     double t0 = now_s();
-    osdm_patch_options po = {s->chart_faces, threads, 0};
-    st = has_table ? osdm_patch_table_create_saved(s->dm, &s->at, &s->kn, &s->cn, &po, &table, &s->pt, err)
-                   : osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err);
+    osdm_patch_options po = {s->chart_faces, threads, 0, NULL, 0};
+    int *wide = NULL;
+    st = wide_cone_list(s, &wide, &po.nwide_cones, err);
+    po.wide_cones = wide;
+    if (!st)
+        st = has_table ? osdm_patch_table_create_saved(s->dm, &s->at, &s->kn, &s->cn, &po, &table, &s->pt, err)
+                       : osdm_patch_table_create(s->dm, &s->at, &s->kn, &s->cn, &po, &s->pt, err);
+    free(wide);
     osdm_patch_saved_free(&table);
     if (st) goto fail;
     if ((st = osdm_poles_create(s->base, s->dm, &s->at, &s->pt, s->pole_vertex, s->npoles, &s->poles, NULL, err)))

@@ -340,7 +340,7 @@ static void test_invalid_knots(void **s)
     assert_true(k.min_margin < -0.1);
     assert_true(!face_knots_positive(m, a, &k, t));
 
-    osdm_patch_options po = {0, 1, 0};
+    osdm_patch_options po = {0, 1, 0, NULL, 0};
     osdm_patch_table pt;
     assert_int_equal(osdm_patch_table_create(m, a, &k, &cn, &po, &pt, &err), OSDM_OK);
     unsigned char *bad = calloc((size_t)m->nf, 1);

@@ -7,7 +7,8 @@
  * (7 rounds); eight.off and 3holes.off solve at once. fertility's faces near the cone are
  * tiny in the flat metric (~1e-6 of their chart coordinates' size), where the compiled
  * cells once dropped live basis functions (dms_cells.c): test_fertility also holds the
- * cells to the graph walk around the cone, and every edge there continuous. */
+ * cells to the graph walk around the cone, and |H| near the cone to 1e3 x the 95th
+ * percentile (its fill: 4 rings). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -158,7 +159,11 @@ static void test_fertility(void **state)
      * cells are checked here. */
     st_spline c;
     const fill_figures F = check_cone("fertility.off", 4, 1e-9, 1e-6, 0.01, &c);
-    (void)F;
+    /* its fill takes 4 rings (patch.h wide_cones), the band the outer part: the spline of the
+     * star and of the thin refined faces beside it, whose |H| reached 1.2e4 (2.6e4 x the 95th
+     * percentile) under the star-only fill, is replaced: now about 190 x */
+    assert_true(F.hmax <= 1e3 * F.p95);
+    assert_true(F.hmax_fill <= 1e3 * F.p95);
     const int z = osdm_spline_singular_point_at(c.s, 0).vertex;
     assert_true(cells_vs_walk(&c, z, 4) <= 1e-10); /* (the core Bezier form on faces this small: ~7e-13) */
     osdm_mesh *m = c.m;
