@@ -37,7 +37,12 @@
  * the star and the ring of faces around it (the faces sharing a vertex with
  * the star, whose spline is normal), with r1 just beyond the star's outer
  * corners and r2 just inside the ring's outer boundary (patch.c,
- * cone_fill_faces). When the ring is not available (another cone's fill, a
+ * cone_fill_faces); a second ring when the first leaves no band r2 / r1 of
+ * OSDM_FILL_WIDE_RATIO, and for a flat-metric cone (osdm_patch_options.wide_cones)
+ * up to OSDM_FILL_MAX_RINGS, the band then the outer r2 / OSDM_FILL_WIDE_RATIO .. r2
+ * (fertility.off's 14 pi cone: its refined faces next to the star are thin and
+ * uneven in the flat metric, band ratio 0.23 at 2 rings, 14 at 4; the fill
+ * polynomial alone covers them). When the ring is not available (another cone's fill, a
  * non-evaluable face, a band thinner than r2 / r1 = 1.4) the fill is "narrow":
  * the star only, r1 = 1.25 rho_z, r2 = 3 rho_z (inside the star: rho_z is at
  * most 0.2 of z's smallest height, DESIGN 4.6), with the poor shape described.
