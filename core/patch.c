@@ -762,6 +762,24 @@ static int index_of(const int *list, int n, int x)
     return -1;
 }
 
+/* The cone's position and the cumulative angle of face g = hg / 3's reference corner
+ * (corner hg % 3), carried from listed face li across the edge of half-edge hg (its twin
+ * in faces[li]): cpos, ref, th of the listed faces as in cone_fill_faces. */
+static void carry_cone(const osdm_mesh *m, const osdm_atlas *a, const int *faces, const double *cpos, const int *ref,
+                       const double *th, int li, int hg, double cg[2], double *thg)
+{
+    const int fl = faces[li];
+    const double *cl = cpos + 2 * li, *ql = a->corner + 6 * fl;
+    osdm_rigid2_apply(&a->to_face[hg], cl, cg);
+    /* the shared edge's origin in g is the destination in fl */
+    const int vs = m->tri[hg];
+    int kl = 0;
+    while (m->tri[3 * fl + kl] != vs) ++kl;
+    const double rx = ql[2 * ref[li]] - cl[0], ry = ql[2 * ref[li] + 1] - cl[1];
+    const double vx = ql[2 * kl] - cl[0], vy = ql[2 * kl + 1] - cl[1];
+    *thg = th[li] + atan2(rx * vy - ry * vx, rx * vx + ry * vy);
+}
+
 /* The faces of cone ci's fill with their geometry (chart frames). The star always; when
  * the ring around it (faces sharing a vertex with the star) is made of ordinary unclaimed
  * patches, the ring too, with the blend band between the star's outer corners and the
@@ -833,21 +851,33 @@ static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const 
                                     ok = 0;
                                     break;
                                 }
-                                const int fl = faces[li];
-                                const double *cl = cpos + 2 * li, *ql = a->corner + 6 * fl;
-                                double cg[2];
-                                osdm_rigid2_apply(&a->to_face[hg], cl, cg);
-                                /* the shared edge's origin in gf is the destination in fl */
-                                const int vs = m->tri[hg];
-                                int kl = 0;
-                                while (m->tri[3 * fl + kl] != vs) ++kl;
-                                const double rx = ql[2 * ref[li]] - cl[0], ry = ql[2 * ref[li] + 1] - cl[1];
-                                const double vx = ql[2 * kl] - cl[0], vy = ql[2 * kl + 1] - cl[1];
+                                double cg[2], thg;
+                                carry_cone(m, a, faces, cpos, ref, th, li, hg, cg, &thg);
+                                /* past OSDM_FILL_RINGS rings (a flat-metric cone's) the fill may
+                                 * reach round a handle: every listed neighbour must see the cone
+                                 * at the same place and angle (mod its total), else stop here */
+                                for (int e = 0; e < 3 && ok && ring > OSDM_FILL_RINGS; ++e) {
+                                    const int tw = m->twin[3 * gf + e];
+                                    const int j = tw >= 0 && 3 * gf + e != hg ? index_of(faces, n, tw / 3) : -1;
+                                    if (j < 0) continue;
+                                    double c2[2], t2;
+                                    carry_cone(m, a, faces, cpos, ref, th, j, 3 * gf + e, c2, &t2);
+                                    /* t2 is corner e's angle: turn it to corner hg % 3's */
+                                    const double *qg = a->corner + 6 * gf;
+                                    const double ex = qg[2 * e] - c2[0], ey = qg[2 * e + 1] - c2[1];
+                                    const double fx = qg[2 * (hg % 3)] - c2[0], fy = qg[2 * (hg % 3) + 1] - c2[1];
+                                    t2 += atan2(ex * fy - ey * fx, ex * fx + ey * fy);
+                                    const double dth = (t2 - thg) / (cz->order + 1);
+                                    if (hypot(c2[0] - cg[0], c2[1] - cg[1]) > 1e-6 * rmax ||
+                                        hypot(cos(dth) - 1, sin(dth)) > 1e-6)
+                                        ok = 0;
+                                }
+                                if (!ok) break;
                                 faces[n] = gf;
                                 cpos[2 * n] = cg[0];
                                 cpos[2 * n + 1] = cg[1];
                                 ref[n] = hg % 3;
-                                th[n] = th[li] + atan2(rx * vy - ry * vx, rx * vx + ry * vy);
+                                th[n] = thg;
                                 ++n;
                                 progress = 1;
                             }
