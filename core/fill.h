@@ -39,7 +39,9 @@
  * corners and r2 just inside the ring's outer boundary (patch.c,
  * cone_fill_faces); a second ring when the first leaves no band r2 / r1 of
  * OSDM_FILL_WIDE_RATIO, and for a flat-metric cone (osdm_patch_options.wide_cones)
- * up to OSDM_FILL_MAX_RINGS, the band then the outer r2 / OSDM_FILL_WIDE_RATIO .. r2
+ * up to OSDM_FILL_MAX_RINGS while every face sees the cone at one place and angle
+ * from all its listed neighbours (not round a handle), the band then the outer
+ * r2 / OSDM_FILL_WIDE_RATIO .. r2
  * (fertility.off's 14 pi cone: its refined faces next to the star are thin and
  * uneven in the flat metric, band ratio 0.23 at 2 rings, 14 at 4; the fill
  * polynomial alone covers them). When the ring is not available (another cone's fill, a

@@ -786,8 +786,9 @@ static void carry_cone(const osdm_mesh *m, const osdm_atlas *a, const int *faces
  * ring's outer boundary ("wide" fill: the spline inside a cone's star is poorly shaped,
  * so the fill replaces all of it and blends where the spline is good), ring after ring
  * (at most max_rings) until the band is OSDM_FILL_WIDE_RATIO wide; past OSDM_FILL_RINGS
- * rings the band is the outer OSDM_FILL_WIDE_RATIO of the fill (the rings inside are the
- * uneven ones). Otherwise the star alone with the band at [OSDM_FILL_R1, OSDM_FILL_R2]
+ * rings only while each new face sees the cone at one place and angle from all its listed
+ * neighbours, and the band is the outer OSDM_FILL_WIDE_RATIO of the fill (the rings inside
+ * are the uneven ones). Otherwise the star alone with the band at [OSDM_FILL_R1, OSDM_FILL_R2]
  * rho_z. Returns the count (at most cap), or -1 when the star is not all evaluable. */
 static int cone_fill_faces(const osdm_patch_table *t, const osdm_mesh *m, const osdm_atlas *a, int ci, double rho,
                            int max_rings, const unsigned char *claimed, int *faces, osdm_fill_geom *g, int cap)
