@@ -6,7 +6,7 @@
  * largest |H| inside the singular disks against the 95th percentile over the surface
  * and the spline's own largest elsewhere, and the singular area. The largest |H| is
  * measured twice: on the coarse grid that also gives the percentile (21 points per
- * face), and on a fine grid (496 points per face) over the faces that reach a disk and
+ * face), and on a fine grid (496 points per face, fewer on many faces) over the faces that reach a disk and
  * two rings of faces around them, where the coarse grid misses narrow peaks (5-100x
  * higher on the genus >= 2 dev meshes). */
 #ifndef OSDM_SPLINE_FILLCHECK_H
@@ -36,6 +36,22 @@ static inline void fc_eval(st_spline *c, int f, double u, double v, double e[18]
     assert_int_equal(osdm_spline_evaluate(c->s, 1, &f, uv, c->ctrl, 3, &o, 1, &err), OSDM_OK);
 }
 
+/* n points of face f in one call (a fill's polynomial is set up once per call, and a 4-ring
+ * cone fill has thousands of control points): e[18 * i ..] as fc_eval's. n <= FC_BATCH. */
+#define FC_BATCH 512
+static inline void fc_eval_face(st_spline *c, int f, int n, const double *uv, double *e)
+{
+    int faces[FC_BATCH] = {0};
+    double d[6][3 * FC_BATCH];
+    for (int i = 0; i < n; ++i) faces[i] = f;
+    osdm_eval_output o = {d[0], d[1], d[2], d[3], d[4], d[5]};
+    osdm_error err;
+    assert_int_equal(osdm_spline_evaluate(c->s, n, faces, uv, c->ctrl, 3, &o, 1, &err), OSDM_OK);
+    for (int i = 0; i < n; ++i)
+        for (int r = 0; r < 6; ++r)
+            for (int k = 0; k < 3; ++k) e[18 * i + 3 * r + k] = d[r][3 * i + k];
+}
+
 static inline int fc_cmp_double(const void *x, const void *y)
 {
     double a = *(const double *)x, b = *(const double *)y;
@@ -58,7 +74,8 @@ static inline fill_figures fill_check(st_spline *c)
     osdm_error err;
     for (int f = 0; f < m->nf; ++f) {
         const int ncv = osdm_spline_patch_vertices(c->s, f, NULL);
-        for (int i = 0; i < (fc_on_fill(c, f) ? 20 : 2); ++i) {
+        /* (fewer on the faces of a fill with thousands of control points: a 4-ring cone fill) */
+        for (int i = 0; i < (fc_on_fill(c, f) ? (ncv > 1000 ? 4 : 20) : 2); ++i) {
             double u, v;
             st_rnd_uv(&r, 0, &u, &v);
             if (i == 0 && fc_on_fill(c, f)) u = v = 0; /* corner 0 (the pole itself on some star faces) */
@@ -83,7 +100,8 @@ static inline fill_figures fill_check(st_spline *c)
     double dworst = 0, d2worst = 0;
     for (int f = 0; f < m->nf; ++f) {
         if (!fc_on_fill(c, f)) continue;
-        for (int i = 0; i < 4; ++i) {
+        const int nd = osdm_spline_patch_vertices(c->s, f, NULL) > 1000 ? 1 : 4;
+        for (int i = 0; i < nd; ++i) {
             double u, v, e[18], a[18], b[18];
             st_rnd_uv(&r, 0.05, &u, &v);
             fc_eval(c, f, u, v, e);
@@ -134,22 +152,29 @@ static inline fill_figures fill_check(st_spline *c)
     double *hs = malloc(sizeof(double) * (size_t)m->nf * G * G), hmax_fill = 0, hmax = 0, hmax_u = 0, hmax_v = 0;
     int hmax_at = -1;
     int nh = 0;
-    for (int f = 0; f < m->nf; ++f)
+    double *guv = malloc(sizeof(double) * 2 * FC_BATCH), *ge = malloc(sizeof(double) * 18 * FC_BATCH);
+    for (int f = 0; f < m->nf; ++f) {
+        int ng = 0;
         for (int a = 0; a < G; ++a)
-            for (int b = 0; a + b < G; ++b) {
-                double e[18], n[3], H, K;
-                fc_eval(c, f, (a + 1.0 / 3) / G, (b + 1.0 / 3) / G, e); /* (u, v) below */
-                st_curvature(e, n, &H, &K);
-                const double u = (a + 1.0 / 3) / G, v = (b + 1.0 / 3) / G;
-                hs[nh++] = fabs(H);
-                hmax = fmax(hmax, fabs(H));
-                if (osdm_spline_face_in_disk(c->s, f, u, v) && fabs(H) > hmax_fill) {
-                    hmax_fill = fabs(H);
-                    hmax_at = f;
-                    hmax_u = u;
-                    hmax_v = v;
-                }
+            for (int b = 0; a + b < G; ++b, ++ng) {
+                guv[2 * ng] = (a + 1.0 / 3) / G;
+                guv[2 * ng + 1] = (b + 1.0 / 3) / G;
             }
+        fc_eval_face(c, f, ng, guv, ge);
+        for (int i = 0; i < ng; ++i) {
+            double n[3], H, K;
+            st_curvature(ge + 18 * i, n, &H, &K);
+            const double u = guv[2 * i], v = guv[2 * i + 1];
+            hs[nh++] = fabs(H);
+            hmax = fmax(hmax, fabs(H));
+            if (osdm_spline_face_in_disk(c->s, f, u, v) && fabs(H) > hmax_fill) {
+                hmax_fill = fabs(H);
+                hmax_at = f;
+                hmax_u = u;
+                hmax_v = v;
+            }
+        }
+    }
     qsort(hs, (size_t)nh, sizeof *hs, fc_cmp_double);
     const double p95 = hs[(int)(0.95 * (nh - 1))];
     free(hs);
@@ -168,22 +193,33 @@ static inline fill_figures fill_check(st_spline *c)
             if (near[h / 3] && m->twin[h] >= 0) grow[m->twin[h] / 3] = 1;
         memcpy(near, grow, (size_t)m->nf);
     }
-    const int GF = 30;
+    /* 30 per side (496 points per face), fewer when the faces are many (a 4-ring cone fill: the
+     * fine points stay under about 150,000) */
+    int nnear = 0;
+    for (int f = 0; f < m->nf; ++f) nnear += near[f];
+    int GF = 30;
+    while (GF > 8 && (long)nnear * (GF + 1) * (GF + 2) / 2 > 150000) --GF;
     double hfine_disk = 0, hfine_near = 0;
     for (int f = 0; f < m->nf; ++f) {
         if (!near[f]) continue;
+        int ng = 0;
         for (int a = 0; a <= GF; ++a)
-            for (int b = 0; a + b <= GF; ++b) {
-                const double u = (a + 0.3) / (GF + 1), v = (b + 0.3) / (GF + 1);
-                double e[18], n[3], H, K;
-                fc_eval(c, f, u, v, e);
-                st_curvature(e, n, &H, &K);
-                if (osdm_spline_face_in_disk(c->s, f, u, v)) hfine_disk = fmax(hfine_disk, fabs(H));
-                else hfine_near = fmax(hfine_near, fabs(H));
+            for (int b = 0; a + b <= GF; ++b, ++ng) {
+                guv[2 * ng] = (a + 0.3) / (GF + 1);
+                guv[2 * ng + 1] = (b + 0.3) / (GF + 1);
             }
+        fc_eval_face(c, f, ng, guv, ge);
+        for (int i = 0; i < ng; ++i) {
+            double n[3], H, K;
+            st_curvature(ge + 18 * i, n, &H, &K);
+            if (osdm_spline_face_in_disk(c->s, f, guv[2 * i], guv[2 * i + 1])) hfine_disk = fmax(hfine_disk, fabs(H));
+            else hfine_near = fmax(hfine_near, fabs(H));
+        }
     }
     free(near);
     free(grow);
+    free(guv);
+    free(ge);
     double area;
     assert_int_equal(osdm_spline_singular_area_fraction(c->s, &area, &err), OSDM_OK);
     F.pu = pu;

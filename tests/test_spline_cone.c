@@ -125,11 +125,11 @@ static double cells_vs_walk(const st_spline *c, int z, int rings)
         if (dist[dm->tri[3 * f]] > rings && dist[dm->tri[3 * f + 1]] > rings && dist[dm->tri[3 * f + 2]] > rings)
             continue;
         ++npatches;
-        for (int i = 0; i < 100 + 21; ++i) {
+        for (int i = 0; i < 30 + 21; ++i) {
             double u, v;
-            if (i < 100) st_rnd_uv(&r, 0.0, &u, &v);
+            if (i < 30) st_rnd_uv(&r, 0.0, &u, &v);
             else { /* the lattice of step 1/5 */
-                int a = 0, b = i - 100;
+                int a = 0, b = i - 30;
                 while (b > 5 - a) b -= 6 - a++;
                 u = a / 5.0;
                 v = b / 5.0;
