@@ -52,6 +52,18 @@ static inline void fc_eval_face(st_spline *c, int f, int n, const double *uv, do
             for (int k = 0; k < 3; ++k) e[18 * i + 3 * r + k] = d[r][3 * i + k];
 }
 
+/* The points ((a + off) / (k + 1), (b + off) / (k + 1)), a + b <= k, into uv; returns their count. */
+static inline int fc_lattice(int k, double off, double *uv)
+{
+    int n = 0;
+    for (int a = 0; a <= k; ++a)
+        for (int b = 0; a + b <= k; ++b, ++n) {
+            uv[2 * n] = (a + off) / (k + 1);
+            uv[2 * n + 1] = (b + off) / (k + 1);
+        }
+    return n;
+}
+
 static inline int fc_cmp_double(const void *x, const void *y)
 {
     double a = *(const double *)x, b = *(const double *)y;
@@ -153,13 +165,11 @@ static inline fill_figures fill_check(st_spline *c)
     int hmax_at = -1;
     int nh = 0;
     double *guv = malloc(sizeof(double) * 2 * FC_BATCH), *ge = malloc(sizeof(double) * 18 * FC_BATCH);
+    /* near: the faces that reach a disk (a coarse point in it, or a fill patch), for the fine grid */
+    unsigned char *near = calloc((size_t)m->nf, 1), *grow = malloc((size_t)m->nf);
+    const int ng = fc_lattice(G - 1, 1.0 / 3, guv);
     for (int f = 0; f < m->nf; ++f) {
-        int ng = 0;
-        for (int a = 0; a < G; ++a)
-            for (int b = 0; a + b < G; ++b, ++ng) {
-                guv[2 * ng] = (a + 1.0 / 3) / G;
-                guv[2 * ng + 1] = (b + 1.0 / 3) / G;
-            }
+        near[f] = (unsigned char)fc_on_fill(c, f);
         fc_eval_face(c, f, ng, guv, ge);
         for (int i = 0; i < ng; ++i) {
             double n[3], H, K;
@@ -167,7 +177,9 @@ static inline fill_figures fill_check(st_spline *c)
             const double u = guv[2 * i], v = guv[2 * i + 1];
             hs[nh++] = fabs(H);
             hmax = fmax(hmax, fabs(H));
-            if (osdm_spline_face_in_disk(c->s, f, u, v) && fabs(H) > hmax_fill) {
+            if (!osdm_spline_face_in_disk(c->s, f, u, v)) continue;
+            near[f] = 1;
+            if (fabs(H) > hmax_fill) {
                 hmax_fill = fabs(H);
                 hmax_at = f;
                 hmax_u = u;
@@ -178,15 +190,7 @@ static inline fill_figures fill_check(st_spline *c)
     qsort(hs, (size_t)nh, sizeof *hs, fc_cmp_double);
     const double p95 = hs[(int)(0.95 * (nh - 1))];
     free(hs);
-    /* the fine grid on the faces that reach a disk (a coarse point in it, or a fill patch) and
-     * two rings of faces around them */
-    unsigned char *near = calloc((size_t)m->nf, 1), *grow = malloc((size_t)m->nf);
-    for (int f = 0; f < m->nf; ++f) {
-        near[f] = fc_on_fill(c, f);
-        for (int a = 0; a < G && !near[f]; ++a)
-            for (int b = 0; a + b < G && !near[f]; ++b)
-                near[f] = (unsigned char)osdm_spline_face_in_disk(c->s, f, (a + 1.0 / 3) / G, (b + 1.0 / 3) / G);
-    }
+    /* the fine grid on those faces and two rings of faces around them */
     for (int ring = 0; ring < 2; ++ring) {
         memcpy(grow, near, (size_t)m->nf);
         for (int h = 0; h < 3 * m->nf; ++h)
@@ -200,16 +204,11 @@ static inline fill_figures fill_check(st_spline *c)
     int GF = 30;
     while (GF > 8 && (long)nnear * (GF + 1) * (GF + 2) / 2 > 150000) --GF;
     double hfine_disk = 0, hfine_near = 0;
+    const int ngf = fc_lattice(GF, 0.3, guv);
     for (int f = 0; f < m->nf; ++f) {
         if (!near[f]) continue;
-        int ng = 0;
-        for (int a = 0; a <= GF; ++a)
-            for (int b = 0; a + b <= GF; ++b, ++ng) {
-                guv[2 * ng] = (a + 0.3) / (GF + 1);
-                guv[2 * ng + 1] = (b + 0.3) / (GF + 1);
-            }
-        fc_eval_face(c, f, ng, guv, ge);
-        for (int i = 0; i < ng; ++i) {
+        fc_eval_face(c, f, ngf, guv, ge);
+        for (int i = 0; i < ngf; ++i) {
             double n[3], H, K;
             st_curvature(ge + 18 * i, n, &H, &K);
             if (osdm_spline_face_in_disk(c->s, f, guv[2 * i], guv[2 * i + 1])) hfine_disk = fmax(hfine_disk, fabs(H));
