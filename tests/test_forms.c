@@ -190,38 +190,31 @@ static void test_torus_chain(void **s)
     }
 }
 
-static void test_shared_meshes(void **s)
-{
-    (void)s;
-    const char *names[] = {"torus.off", "knot.obj", "rocker_arm.off", "eight.off", "3holes.off", "fertility.off"};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
-        char path[1024];
-        tm_shared_path(names[i], path, sizeof path);
-        osdm_mesh_arrays a;
-        osdm_error err = {0, ""};
-        osdm_status st = strstr(names[i], ".obj") ? osdm_read_obj(path, NULL, &a, &err) : osdm_read_off(path, NULL, &a, &err);
-        if (st) fail_msg("%s: %s", names[i], err.message);
-        osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
-        osdm_mesh *m = NULL;
-        if (osdm_mesh_create(&d, &m, &err)) fail_msg("%s: %s", names[i], err.message);
-        check_structure(m, names[i]);
-        osdm_mesh_destroy(m);
-        osdm_mesh_arrays_free(&a);
-    }
-}
-
+/* A mesh of ../shared/meshes (.obj or .off). */
 static osdm_mesh *load_shared(const char *name)
 {
     char path[1024];
     tm_shared_path(name, path, sizeof path);
     osdm_mesh_arrays a;
     osdm_error err = {0, ""};
-    if (osdm_read_off(path, NULL, &a, &err)) fail_msg("%s: %s", name, err.message);
+    osdm_status st = strstr(name, ".obj") ? osdm_read_obj(path, NULL, &a, &err) : osdm_read_off(path, NULL, &a, &err);
+    if (st) fail_msg("%s: %s", name, err.message);
     osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
     osdm_mesh *m = NULL;
     if (osdm_mesh_create(&d, &m, &err)) fail_msg("%s: %s", name, err.message);
     osdm_mesh_arrays_free(&a);
     return m;
+}
+
+static void test_shared_meshes(void **s)
+{
+    (void)s;
+    const char *names[] = {"torus.off", "knot.obj", "rocker_arm.off", "eight.off", "3holes.off", "fertility.off"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
+        osdm_mesh *m = load_shared(names[i]);
+        check_structure(m, names[i]);
+        osdm_mesh_destroy(m);
+    }
 }
 
 static int cmp_dbl(const void *a, const void *b)
@@ -354,13 +347,8 @@ static void test_zero_placement(void **s)
 static void test_laplacian_choice(void **s)
 {
     (void)s;
-    char path[1024];
-    osdm_mesh_arrays a;
     osdm_error err = {0, ""};
-    assert_int_equal(osdm_read_off(tm_shared_path("torus.off", path, sizeof path), NULL, &a, &err), OSDM_OK);
-    osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
-    osdm_mesh *m = NULL;
-    assert_int_equal(osdm_mesh_create(&d, &m, &err), OSDM_OK);
+    osdm_mesh *m = load_shared("torus.off");
     osdm_homology hb;
     assert_int_equal(osdm_homology_compute(m, &hb, &err), OSDM_OK);
     osdm_holomorphic hc, hd, ha;
@@ -384,7 +372,6 @@ static void test_laplacian_choice(void **s)
     osdm_holomorphic_free(&ha);
     osdm_homology_free(&hb);
     osdm_mesh_destroy(m);
-    osdm_mesh_arrays_free(&a);
 }
 
 /* Without positions the domain metric is equilateral. A valence-6 torus is then a
