@@ -677,9 +677,9 @@ int osdm_conemetric_choose_cone(const osdm_mesh *m, int component, const unsigne
         for (int k = 0; k < 3; ++k) val[c[k]]++;
         if (m->pos) {
             const double *a = m->pos + 3 * c[0], *b = m->pos + 3 * c[1], *d = m->pos + 3 * c[2];
-            double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-            double n0 = u[1] * v[2] - u[2] * v[1], n1 = u[2] * v[0] - u[0] * v[2], n2 = u[0] * v[1] - u[1] * v[0];
-            double A = 0.5 * sqrt(n0 * n0 + n1 * n1 + n2 * n2);
+            double n[3];
+            osdm_mesh_tri_cross(m->pos, c[0], c[1], c[2], n);
+            const double A = 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
             cx += A * (a[0] + b[0] + d[0]) / 3;
             cy += A * (a[1] + b[1] + d[1]) / 3;
             cz += A * (a[2] + b[2] + d[2]) / 3;

@@ -8,6 +8,7 @@
 #define OSDM_INTERNAL_MESH_H
 
 #include <math.h>
+#include <stddef.h>
 
 #include "osdm/osdm_mesh.h"
 
@@ -42,6 +43,17 @@ static inline int osdm_he_origin(const osdm_mesh *m, int h) { return m->tri[h]; 
 static inline int osdm_he_dest(const osdm_mesh *m, int h) { return m->tri[osdm_he_next(h)]; }
 /* Next outgoing half-edge of the same vertex, counter-clockwise; -1 past a boundary. */
 static inline int osdm_he_rotate_ccw(const osdm_mesh *m, int h) { return m->twin[osdm_he_prev(h)]; }
+
+/* (b - a) x (c - a) for the positions of vertices a, b, c: the normal of triangle a, b, c times
+ * twice its area. */
+static inline void osdm_mesh_tri_cross(const double *pos, int a, int b, int c, double n[3])
+{
+    const double *p = pos + 3 * (size_t)a, *q = pos + 3 * (size_t)b, *r = pos + 3 * (size_t)c;
+    const double x[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, y[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+    n[0] = x[1] * y[2] - x[2] * y[1];
+    n[1] = x[2] * y[0] - x[0] * y[2];
+    n[2] = x[0] * y[1] - x[1] * y[0];
+}
 
 /* Length of half-edge h in the domain metric (1 for the equilateral metric). */
 static inline double osdm_mesh_he_length(const osdm_mesh *m, int h)

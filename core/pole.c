@@ -42,12 +42,8 @@ static double roughness(const osdm_mesh *m, int v)
     }
     double nrm[512][3], mean[3] = {0, 0, 0};
     for (int j = 0; j < nf; ++j) {
-        const double *a = m->pos + 3 * m->tri[3 * faces[j]], *b = m->pos + 3 * m->tri[3 * faces[j] + 1],
-                     *c = m->pos + 3 * m->tri[3 * faces[j] + 2];
-        const double x[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, y[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        nrm[j][0] = x[1] * y[2] - x[2] * y[1];
-        nrm[j][1] = x[2] * y[0] - x[0] * y[2];
-        nrm[j][2] = x[0] * y[1] - x[1] * y[0];
+        const int *c = m->tri + 3 * faces[j];
+        osdm_mesh_tri_cross(m->pos, c[0], c[1], c[2], nrm[j]);
         for (int k = 0; k < 3; ++k) mean[k] += nrm[j][k];
     }
     const double ml = sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);

@@ -384,9 +384,8 @@ static int star_of(const osdm_refinement *r, int v, int *nb, int *ln, int cap, i
  * removed star, and with it the fill, gets small. */
 static double tri_area3(const double *pos, int a, int b, int c)
 {
-    const double *p = pos + 3 * a, *q = pos + 3 * b, *r = pos + 3 * c;
-    const double x[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, y[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-    const double n[3] = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+    double n[3];
+    osdm_mesh_tri_cross(pos, a, b, c, n);
     return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 

@@ -8,12 +8,7 @@
 /* Unit normal and area of face t. */
 static double face_normal(const osdm_mesh *m, int t, double n[3])
 {
-    const double *a = m->pos + 3 * (size_t)m->tri[3 * t], *b = m->pos + 3 * (size_t)m->tri[3 * t + 1];
-    const double *c = m->pos + 3 * (size_t)m->tri[3 * t + 2];
-    const double x[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, y[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    n[0] = x[1] * y[2] - x[2] * y[1];
-    n[1] = x[2] * y[0] - x[0] * y[2];
-    n[2] = x[0] * y[1] - x[1] * y[0];
+    osdm_mesh_tri_cross(m->pos, m->tri[3 * t], m->tri[3 * t + 1], m->tri[3 * t + 2], n);
     const double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (l > 0)
         for (int k = 0; k < 3; ++k) n[k] /= l;
