@@ -120,6 +120,77 @@ int osdm_refinement_split(osdm_refinement *r, int a, int b, osdm_error *err)
     return mv;
 }
 
+int osdm_refinement_flip(osdm_refinement *r, int a, int b)
+{
+    int fa = -1, ka = -1, fb = -1, kb = -1;
+    for (int t = 0; t < r->nf; ++t)
+        for (int k = 0; k < 3; ++k) {
+            const int x = r->tri[3 * t + k], y = r->tri[3 * t + (k + 1) % 3];
+            if (x == a && y == b) fa = t, ka = k;
+            if (x == b && y == a) fb = t, kb = k;
+        }
+    if (fa < 0 || fb < 0 || r->parent[fa] != r->parent[fb]) return -1;
+    /* (a, b, c) and (b, a, d) become (a, d, c) and (d, b, c) */
+    double ba[3], bb[3], bc[3], bd[3];
+    memcpy(ba, r->bary + 9 * fa + 3 * ka, sizeof ba);
+    memcpy(bb, r->bary + 9 * fa + 3 * ((ka + 1) % 3), sizeof bb);
+    memcpy(bc, r->bary + 9 * fa + 3 * ((ka + 2) % 3), sizeof bc);
+    memcpy(bd, r->bary + 9 * fb + 3 * ((kb + 2) % 3), sizeof bd);
+    const int c = r->tri[3 * fa + (ka + 2) % 3], d = r->tri[3 * fb + (kb + 2) % 3];
+    const int t1[3] = {a, d, c}, t2[3] = {d, b, c};
+    const double *b1[3] = {ba, bd, bc}, *b2[3] = {bd, bb, bc};
+    for (int k = 0; k < 3; ++k) {
+        r->tri[3 * fa + k] = t1[k];
+        memcpy(r->bary + 9 * fa + 3 * k, b1[k], sizeof ba);
+        r->tri[3 * fb + k] = t2[k];
+        memcpy(r->bary + 9 * fb + 3 * k, b2[k], sizeof ba);
+    }
+    return 0;
+}
+
+int osdm_refinement_star(const osdm_refinement *r, int v, int *nb, int *ln, int cap, int *nl)
+{
+    int n = 0;
+    *nl = 0;
+    for (int t = 0; t < r->nf; ++t)
+        for (int k = 0; k < 3; ++k)
+            if (r->tri[3 * t + k] == v) {
+                if (n < cap) {
+                    nb[n] = r->tri[3 * t + (k + 1) % 3];
+                    ln[(*nl)++] = r->tri[3 * t + (k + 1) % 3];
+                    ln[(*nl)++] = r->tri[3 * t + (k + 2) % 3];
+                }
+                ++n;
+            }
+    return n;
+}
+
+int osdm_refinement_split_star(osdm_refinement *r, int v, int red, osdm_error *err)
+{
+    int cap = 0, n, nl;
+    for (int t = 0; t < r->nf; ++t)
+        for (int k = 0; k < 3; ++k) cap += r->tri[3 * t + k] == v;
+    int *nb = malloc(sizeof(int) * (size_t)(4 * cap + 1)), *ln = nb + cap, *mid = nb + 3 * cap;
+    if (!nb) {
+        osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        return -1;
+    }
+    n = osdm_refinement_star(r, v, nb, ln, cap, &nl);
+    int rc = 0;
+    for (int i = 0; i < n && !rc; ++i)
+        if ((mid[i] = osdm_refinement_split(r, v, nb[i], err)) == -2) rc = -1;
+    for (int i = 0; i < n && !rc; ++i)
+        if (osdm_refinement_split(r, ln[2 * i], ln[2 * i + 1], err) == -2) rc = -1;
+    for (int i = 0; i < n && !rc && red; ++i) { /* star face i = (v, a, b): the diagonal m_a - b or m_b - a */
+        int j = 0;
+        while (j < n && nb[j] != ln[2 * i + 1]) ++j;
+        if (j == n || mid[i] < 0 || mid[j] < 0) continue;
+        if (osdm_refinement_flip(r, mid[i], ln[2 * i + 1])) osdm_refinement_flip(r, mid[j], ln[2 * i]);
+    }
+    free(nb);
+    return rc;
+}
+
 osdm_status osdm_refinement_mesh(const osdm_refinement *r, osdm_mesh **out, osdm_error *err)
 {
     osdm_mesh_desc d = {r->nv, r->pos, r->nf, NULL, r->tri};
@@ -206,6 +277,130 @@ osdm_status osdm_atlas_refine(const osdm_refinement *r, const osdm_mesh *rm, con
     }
     for (int v = 0; v < nv && v < a->nv; ++v) out->vertex_order[v] = a->vertex_order[v];
     osdm_atlas_angle_sums(rm, out);
+    return OSDM_OK;
+}
+
+#define REFINE_TWO_PI 6.28318530717958647692
+
+/* zeta = (x, y)^e on the principal branch, or (when near is given) the root of (x, y) nearest it. */
+static void zeta_root(double x, double y, double e, int k, const double *near, double z[2])
+{
+    const double r = hypot(x, y), th = atan2(y, x);
+    z[0] = z[1] = 0;
+    if (!(r > 0)) return;
+    double best = INFINITY;
+    for (int j = 0; j <= (near ? k : 0); ++j) {
+        const double an = e * (th + REFINE_TWO_PI * j), cx = pow(r, e) * cos(an), cy = pow(r, e) * sin(an);
+        const double d = near ? hypot(cx - near[0], cy - near[1]) : 0;
+        if (d < best) {
+            best = d;
+            z[0] = cx;
+            z[1] = cy;
+        }
+    }
+}
+
+osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh *rm, osdm_atlas *a, const int *zero,
+                                      int nzero, int *placed, osdm_error *err)
+{
+    const int nf = rm->nf, nv = rm->nv;
+    if (placed) *placed = 0;
+    double *wv = malloc(sizeof(double) * 2 * (size_t)(nv + 1)), *T = malloc(sizeof(double) * 2 * (size_t)(nf + 1));
+    double *save = malloc(sizeof(double) * 6 * (size_t)(nf + 1));
+    int *queue = malloc(sizeof(int) * (size_t)(nf + 1));
+    unsigned char *inreg = calloc((size_t)nf + 1, 1), *has = calloc((size_t)nv + 1, 1);
+    unsigned char *pmark = calloc((size_t)r->nf_in + 1, 1);
+    if (!wv || !T || !save || !queue || !inreg || !has || !pmark) {
+        free(pmark);
+        free(wv);
+        free(T);
+        free(save);
+        free(queue);
+        free(inreg);
+        free(has);
+        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    }
+    for (int i = 0; i < nzero; ++i) {
+        const int z = zero[i], k = z >= 0 && z < nv ? a->vertex_order[z] : 0;
+        if (k < 1 || z >= r->nv_in) continue;
+        /* the region: the children of the input faces at z, laid out in one frame (translations
+         * only: w is single-valued round a zero), from a child at z */
+        int head = 0, tail = 0;
+        for (int t = 0; t < nf && !tail; ++t)
+            for (int c = 0; c < 3; ++c)
+                if (rm->tri[3 * t + c] == z) {
+                    queue[tail++] = t;
+                    T[2 * t] = T[2 * t + 1] = 0;
+                    break;
+                }
+        if (!tail) continue;
+        /* an input face holds z iff one of its children has it as a corner */
+        memset(pmark, 0, (size_t)r->nf_in);
+        for (int t = 0; t < nf; ++t)
+            for (int c = 0; c < 3; ++c)
+                if (rm->tri[3 * t + c] == z) pmark[r->parent[t]] = 1;
+        memset(has, 0, (size_t)nv);
+        unsigned char *seen = inreg; /* 1: in the region, 2: reached */
+        for (int t = 0; t < nf; ++t) seen[t] = pmark[r->parent[t]];
+        seen[queue[0]] = 2;
+        while (head < tail) {
+            const int t = queue[head++];
+            for (int c = 0; c < 3; ++c) {
+                const int v = rm->tri[3 * t + c];
+                if (!has[v]) {
+                    has[v] = 1;
+                    wv[2 * v] = a->corner[6 * t + 2 * c] + T[2 * t];
+                    wv[2 * v + 1] = a->corner[6 * t + 2 * c + 1] + T[2 * t + 1];
+                }
+                const int g = rm->twin[3 * t + c];
+                if (g < 0 || seen[g / 3] != 1) continue;
+                seen[g / 3] = 2; /* to_face[3t + c] takes g's face's frame into t's */
+                T[2 * (g / 3)] = T[2 * t] + a->to_face[3 * t + c].tx;
+                T[2 * (g / 3) + 1] = T[2 * t + 1] + a->to_face[3 * t + c].ty;
+                queue[tail++] = g / 3;
+            }
+        }
+        const double e = 1.0 / (k + 1), wz[2] = {wv[2 * z], wv[2 * z + 1]};
+        for (int m = r->nv_in; m < nv; ++m) {
+            const int ea = r->vedge[2 * (m - r->nv_in)], eb = r->vedge[2 * (m - r->nv_in) + 1];
+            if (!has[m] || !has[ea] || !has[eb] || (ea < r->nv_in && eb < r->nv_in && ea != z && eb != z)) continue;
+            double za[2], zb[2];
+            zeta_root(wv[2 * ea] - wz[0], wv[2 * ea + 1] - wz[1], e, k, NULL, za);
+            zeta_root(wv[2 * eb] - wz[0], wv[2 * eb + 1] - wz[1], e, k, za, zb);
+            const double mx = 0.5 * (za[0] + zb[0]), my = 0.5 * (za[1] + zb[1]), rr = pow(hypot(mx, my), k + 1);
+            const double th = (k + 1) * atan2(my, mx);
+            wv[2 * m] = wz[0] + rr * cos(th);
+            wv[2 * m + 1] = wz[1] + rr * sin(th);
+        }
+        memcpy(save, a->corner, sizeof(double) * 6 * (size_t)nf);
+        int ok = 1;
+        for (int h = 0; h < tail && ok; ++h) {
+            const int t = queue[h];
+            double *q = a->corner + 6 * t;
+            for (int c = 0; c < 3; ++c) {
+                q[2 * c] = wv[2 * rm->tri[3 * t + c]] - T[2 * t];
+                q[2 * c + 1] = wv[2 * rm->tri[3 * t + c] + 1] - T[2 * t + 1];
+            }
+            ok = (q[2] - q[0]) * (q[5] - q[1]) - (q[3] - q[1]) * (q[4] - q[0]) > 0;
+        }
+        if (!ok) memcpy(a->corner, save, sizeof(double) * 6 * (size_t)nf);
+        else if (placed) ++*placed;
+    }
+    for (int h = 0; h < 3 * nf; ++h) { /* the translations between children of two parents again */
+        const int g = rm->twin[h], t = h / 3;
+        if (g < 0 || r->parent[g / 3] == r->parent[t] || !a->in_domain[t] || !a->in_domain[g / 3]) continue;
+        const double *p = a->corner + 6 * t + 2 * (h % 3), *q = a->corner + 6 * (g / 3) + 2 * ((g % 3 + 1) % 3);
+        a->to_face[h].tx = p[0] - q[0];
+        a->to_face[h].ty = p[1] - q[1];
+    }
+    osdm_atlas_angle_sums(rm, a);
+    free(wv);
+    free(T);
+    free(save);
+    free(queue);
+    free(inreg);
+    free(has);
+    free(pmark);
     return OSDM_OK;
 }
 

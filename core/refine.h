@@ -47,6 +47,23 @@ void osdm_refinement_free(osdm_refinement *r);
  * err untouched), -2 out of memory (err filled). */
 int osdm_refinement_split(osdm_refinement *r, int a, int b, osdm_error *err);
 
+/* Flips the edge a - b shared by two children of one input face to the other diagonal of
+ * their quad (the pair keeps its two face ids); 0, or -1 if a - b is no such edge. */
+int osdm_refinement_flip(osdm_refinement *r, int a, int b);
+
+/* The star of refined vertex v: the spokes' other ends nb[0..n) and the link edges
+ * ln[2 i], ln[2 i + 1] (the star face i is (v, ln[2 i], ln[2 i + 1]), ln[2 i] = nb[i]);
+ * returns n (at most cap are written, *nl = 2 min(n, cap)). */
+int osdm_refinement_star(const osdm_refinement *r, int v, int *nb, int *ln, int cap, int *nl);
+
+/* One split of the star of interior vertex v: its spokes and then its link edges halved
+ * (each face across a link edge is halved); with `red`, in each star face the diagonal the
+ * bisections leave from a spoke's midpoint to the far corner is then flipped to the
+ * midpoints' edge, so that the face becomes four triangles similar to it (the bisections
+ * alone leave two of half its smallest angle there, and each further round halves them
+ * again). v keeps its valence, its star halves in size. 0, or -1 out of memory (err filled). */
+int osdm_refinement_split_star(osdm_refinement *r, int v, int red, osdm_error *err);
+
 /* The refined mesh (osdm_mesh_create on the arrays; ids as above). */
 osdm_status osdm_refinement_mesh(const osdm_refinement *r, osdm_mesh **out, osdm_error *err);
 
@@ -63,6 +80,21 @@ int osdm_refinement_vertex_stencil(const osdm_refinement *r, int v, int *idx, do
  * sums are recomputed. */
 osdm_status osdm_atlas_refine(const osdm_refinement *r, const osdm_mesh *rm, const osdm_atlas *a, osdm_atlas *out,
                               osdm_error *err);
+
+/* For the zeros zero[0..nzero) (input vertices of order k = a->vertex_order >= 1) of the
+ * translation atlas a of rm (from osdm_atlas_refine), the refined vertices inside each
+ * zero's input star moved in the chart to the midpoints of the edges they halve in the
+ * uniformising coordinate zeta = (w - w_z)^(1 / (k + 1)), taken in creation order (a
+ * spoke's midpoint goes to a 2^-(k+1) of it, not half): the linear subdivision of the
+ * chart, where the star's faces span 4 pi / valence round the zero, gives refined faces
+ * that wrap round it, the zeta-midpoints ones shaped as the surface's own (and as their
+ * 3-D midpoints). The midpoints of the star's rim stay (the faces outside it are not
+ * moved). Each moved vertex gets one displacement in every frame, so the translations
+ * between frames stay valid (recomputed). A zero whose refined faces would not all stay
+ * positively oriented keeps the linear subdivision. *placed (may be NULL): how many zeros
+ * were placed. OSDM_ERR_OUT_OF_MEMORY. */
+osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh *rm, osdm_atlas *a, const int *zero,
+                                      int nzero, int *placed, osdm_error *err);
 
 /* Input face -> children, with the inverse barycentric matrices for locating points. */
 typedef struct osdm_facemap {

@@ -353,33 +353,9 @@ static osdm_status grow_atlas(osdm_atlas *a, int nf, int nv, osdm_error *err)
 #define SPLINE_POLE_STAR_AREA 2e-4 /* a pole's star is refined until at most this share of its component */
 #define SPLINE_POLE_ROUNDS 3
 
-/* One 1-to-4 split of the star of v (refine.h): its spokes (to nb[0..n)) halved, then its old link
- * edges (pairs in ln[0..nl), no longer in faces of v): v keeps its valence, the star halves in size. */
-static int split_star_once(osdm_refinement *r, int v, const int *nb, int n, const int *ln, int nl, osdm_error *err)
-{
-    for (int i = 0; i < n; ++i)
-        if (osdm_refinement_split(r, v, nb[i], err) == -2) return -1;
-    for (int i = 0; i < nl / 2; ++i)
-        if (osdm_refinement_split(r, ln[2 * i], ln[2 * i + 1], err) == -2) return -1;
-    return 0;
-}
-
-/* The spokes' other ends (nb) and link edges (ln, pairs) of v's star in the refinement; returns n. */
-static int star_of(const osdm_refinement *r, int v, int *nb, int *ln, int cap, int *nl)
-{
-    int n = 0;
-    *nl = 0;
-    for (int t = 0; t < r->nf; ++t)
-        for (int k = 0; k < 3; ++k)
-            if (r->tri[3 * t + k] == v && n < cap) {
-                nb[n++] = r->tri[3 * t + (k + 1) % 3];
-                ln[(*nl)++] = r->tri[3 * t + (k + 1) % 3];
-                ln[(*nl)++] = r->tri[3 * t + (k + 2) % 3];
-            }
-    return n;
-}
-
-/* Halves the spokes and then the link edges of pole vertex v's star (refine.h) until it holds at most
+/* Splits pole vertex v's star (osdm_refinement_split_star, bisections: the red split measured
+ * worse in decimated-knight's pole disk, 3.5 against 1.6 x the 95th percentile of |H|) until it
+ * holds at most
  * SPLINE_POLE_STAR_AREA of its component's area (3-D; SPLINE_POLE_ROUNDS at most): the
  * removed star, and with it the fill, gets small. */
 static double tri_area3(const double *pos, int a, int b, int c)
@@ -398,33 +374,36 @@ static osdm_status refine_pole_star(osdm_spline *s, const osdm_mesh *m0, int v, 
         if (m0->tri_comp[t] == m0->vert_comp[v]) total += tri_area3(r->pos, m0->tri[3 * t], m0->tri[3 * t + 1], m0->tri[3 * t + 2]);
     for (int round = 0; round < SPLINE_POLE_ROUNDS; ++round) {
         int nb[64], ln[128], nl;
-        const int n = star_of(r, v, nb, ln, 64, &nl);
+        osdm_refinement_star(r, v, nb, ln, 64, &nl);
         double star = 0;
-        for (int i = 0; i < n; ++i) star += tri_area3(r->pos, v, ln[2 * i], ln[2 * i + 1]);
+        for (int i = 0; i < nl / 2; ++i) star += tri_area3(r->pos, v, ln[2 * i], ln[2 * i + 1]);
         if (star <= SPLINE_POLE_STAR_AREA * total) break;
-        if (split_star_once(r, v, nb, n, ln, nl, err)) return OSDM_ERR_OUT_OF_MEMORY;
+        if (osdm_refinement_split_star(r, v, 0, err)) return OSDM_ERR_OUT_OF_MEMORY;
     }
     return OSDM_OK;
 }
 
-/* The stars of the holomorphic atlas's singular points split 1-to-4, `rounds` times, and the
- * atlas's frames subdivided with them (refine.h): the zeros stay where they are, their
- * stars and so their fills get smaller. */
+/* The stars of the holomorphic atlas's singular points split 1-to-4 (red), `rounds` times, and the
+ * atlas's frames subdivided with them (refine.h), the refined vertices placed at their edges'
+ * midpoints in the uniformising coordinate (osdm_atlas_zeta_midpoints): the zeros stay where
+ * they are, their stars and so their fills get smaller. */
 static osdm_status refine_singular(osdm_spline *s, int rounds, osdm_error *err)
 {
     osdm_status st = osdm_refinement_init(s->m, &s->ref, err);
     for (int i = 0; i < s->h.nsing && !st; ++i)
-        for (int r = 0; r < rounds && !st; ++r) {
-            int nb[OSDM_PATCH_MAX_RING], ln[2 * OSDM_PATCH_MAX_RING], nl;
-            const int n = star_of(&s->ref, s->h.sing[i].vertex, nb, ln, OSDM_PATCH_MAX_RING, &nl);
-            if (split_star_once(&s->ref, s->h.sing[i].vertex, nb, n, ln, nl, err)) st = OSDM_ERR_OUT_OF_MEMORY;
-        }
+        for (int r = 0; r < rounds && !st; ++r)
+            if (osdm_refinement_split_star(&s->ref, s->h.sing[i].vertex, 1, err)) st = OSDM_ERR_OUT_OF_MEMORY;
     if (st || (st = osdm_refinement_mesh(&s->ref, &s->rm, err))) return st;
     osdm_atlas ra;
     if ((st = osdm_atlas_refine(&s->ref, s->rm, &s->at, &ra, err))) return st;
     osdm_atlas_free(&s->at);
     s->at = ra;
-    return OSDM_OK;
+    int *zero = malloc(sizeof(int) * (size_t)(s->h.nsing + 1));
+    if (!zero) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int i = 0; i < s->h.nsing; ++i) zero[i] = s->h.sing[i].vertex;
+    st = osdm_atlas_zeta_midpoints(&s->ref, s->rm, &s->at, zero, s->h.nsing, NULL, err);
+    free(zero);
+    return st;
 }
 
 static double edge_len(const osdm_mesh *m, const osdm_cone_report *rep, int h)

@@ -66,8 +66,9 @@ typedef struct osdm_spline_options {
     int chart_faces;              /* faces per shared development (memory / speed trade-off, see
                                      core/patch.h); 0 = default, 1 = one development per face */
     int singular_refinement;      /* holomorphic atlas: rounds of 1-to-4 refinement of the star of
-                                     each singular point, the atlas's frames subdivided (the zeros
-                                     stay put): smaller singular disks; 0 = none; default
+                                     each singular point, its new vertices placed at their edges'
+                                     midpoints in the uniformising coordinate (the zeros stay
+                                     put): smaller singular disks; 0 = none; default
                                      OSDM_SPLINE_DEFAULT_SINGULAR_REFINEMENT. Ignored on meshes
                                      that also take the cone metric. */
     int compact;                  /* 1: no compiled evaluation cells (core/dms_cells.h): about half
