@@ -305,20 +305,16 @@ osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh 
 {
     const int nf = rm->nf, nv = rm->nv;
     if (placed) *placed = 0;
+    if (!a->translation_only) return OSDM_OK;
     double *wv = malloc(sizeof(double) * 2 * (size_t)(nv + 1)), *T = malloc(sizeof(double) * 2 * (size_t)(nf + 1));
     double *save = malloc(sizeof(double) * 6 * (size_t)(nf + 1));
     int *queue = malloc(sizeof(int) * (size_t)(nf + 1));
     unsigned char *inreg = calloc((size_t)nf + 1, 1), *has = calloc((size_t)nv + 1, 1);
     unsigned char *pmark = calloc((size_t)r->nf_in + 1, 1);
+    osdm_status st = OSDM_OK;
     if (!wv || !T || !save || !queue || !inreg || !has || !pmark) {
-        free(pmark);
-        free(wv);
-        free(T);
-        free(save);
-        free(queue);
-        free(inreg);
-        free(has);
-        return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+        goto done;
     }
     for (int i = 0; i < nzero; ++i) {
         const int z = zero[i], k = z >= 0 && z < nv ? a->vertex_order[z] : 0;
@@ -394,6 +390,7 @@ osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh 
         a->to_face[h].ty = p[1] - q[1];
     }
     osdm_atlas_angle_sums(rm, a);
+done:
     free(wv);
     free(T);
     free(save);
@@ -401,7 +398,7 @@ osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh 
     free(inreg);
     free(has);
     free(pmark);
-    return OSDM_OK;
+    return st;
 }
 
 /* Inverse of the 3 x 3 matrix B (rows: the child's corners over the parent's barycentrics). */
