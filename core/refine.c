@@ -310,77 +310,94 @@ osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh 
     double *save = malloc(sizeof(double) * 6 * (size_t)(nf + 1));
     int *queue = malloc(sizeof(int) * (size_t)(nf + 1));
     unsigned char *inreg = calloc((size_t)nf + 1, 1), *has = calloc((size_t)nv + 1, 1);
-    unsigned char *pmark = calloc((size_t)r->nf_in + 1, 1);
+    unsigned char *pmark = calloc((size_t)r->nf_in + 1, 1), *nbm = calloc((size_t)nv + 1, 1);
     osdm_status st = OSDM_OK;
-    if (!wv || !T || !save || !queue || !inreg || !has || !pmark) {
+    if (!wv || !T || !save || !queue || !inreg || !has || !pmark || !nbm) {
         st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
     }
     for (int i = 0; i < nzero; ++i) {
         const int z = zero[i], k = z >= 0 && z < nv ? a->vertex_order[z] : 0;
         if (k < 1 || z >= r->nv_in) continue;
-        /* the region: the children of the input faces at z, laid out in one frame (translations
-         * only: w is single-valued round a zero), from a child at z */
-        int head = 0, tail = 0;
-        for (int t = 0; t < nf && !tail; ++t)
+        int f0 = -1;
+        for (int t = 0; t < nf && f0 < 0; ++t)
             for (int c = 0; c < 3; ++c)
-                if (rm->tri[3 * t + c] == z) {
-                    queue[tail++] = t;
-                    T[2 * t] = T[2 * t + 1] = 0;
-                    break;
-                }
-        if (!tail) continue;
-        /* an input face holds z iff one of its children has it as a corner */
+                if (rm->tri[3 * t + c] == z) f0 = t;
+        if (f0 < 0) continue;
+        /* z's input star: an input face holds z iff one of its children has it as a corner;
+         * z's neighbours are the other input vertices of those children */
         memset(pmark, 0, (size_t)r->nf_in);
+        memset(nbm, 0, (size_t)nv);
         for (int t = 0; t < nf; ++t)
             for (int c = 0; c < 3; ++c)
                 if (rm->tri[3 * t + c] == z) pmark[r->parent[t]] = 1;
-        memset(has, 0, (size_t)nv);
-        unsigned char *seen = inreg; /* 1: in the region, 2: reached */
-        for (int t = 0; t < nf; ++t) seen[t] = pmark[r->parent[t]];
-        seen[queue[0]] = 2;
-        while (head < tail) {
-            const int t = queue[head++];
-            for (int c = 0; c < 3; ++c) {
-                const int v = rm->tri[3 * t + c];
-                if (!has[v]) {
-                    has[v] = 1;
-                    wv[2 * v] = a->corner[6 * t + 2 * c] + T[2 * t];
-                    wv[2 * v + 1] = a->corner[6 * t + 2 * c + 1] + T[2 * t + 1];
-                }
-                const int g = rm->twin[3 * t + c];
-                if (g < 0 || seen[g / 3] != 1) continue;
-                seen[g / 3] = 2; /* to_face[3t + c] takes g's face's frame into t's */
-                T[2 * (g / 3)] = T[2 * t] + a->to_face[3 * t + c].tx;
-                T[2 * (g / 3) + 1] = T[2 * t + 1] + a->to_face[3 * t + c].ty;
-                queue[tail++] = g / 3;
-            }
-        }
-        const double e = 1.0 / (k + 1), wz[2] = {wv[2 * z], wv[2 * z + 1]};
-        for (int m = r->nv_in; m < nv; ++m) {
-            const int ea = r->vedge[2 * (m - r->nv_in)], eb = r->vedge[2 * (m - r->nv_in) + 1];
-            if (!has[m] || !has[ea] || !has[eb] || (ea < r->nv_in && eb < r->nv_in && ea != z && eb != z)) continue;
-            double za[2], zb[2];
-            zeta_root(wv[2 * ea] - wz[0], wv[2 * ea + 1] - wz[1], e, k, NULL, za);
-            zeta_root(wv[2 * eb] - wz[0], wv[2 * eb + 1] - wz[1], e, k, za, zb);
-            const double mx = 0.5 * (za[0] + zb[0]), my = 0.5 * (za[1] + zb[1]), rr = pow(hypot(mx, my), k + 1);
-            const double th = (k + 1) * atan2(my, mx);
-            wv[2 * m] = wz[0] + rr * cos(th);
-            wv[2 * m + 1] = wz[1] + rr * sin(th);
-        }
+        for (int t = 0; t < nf; ++t)
+            for (int c = 0; c < 3 && pmark[r->parent[t]]; ++c)
+                if (rm->tri[3 * t + c] < r->nv_in && rm->tri[3 * t + c] != z) nbm[rm->tri[3 * t + c]] = 1;
         memcpy(save, a->corner, sizeof(double) * 6 * (size_t)nf);
-        int ok = 1;
-        for (int h = 0; h < tail && ok; ++h) {
-            const int t = queue[h];
-            double *q = a->corner + 6 * t;
-            for (int c = 0; c < 3; ++c) {
-                q[2 * c] = wv[2 * rm->tri[3 * t + c]] - T[2 * t];
-                q[2 * c + 1] = wv[2 * rm->tri[3 * t + c] + 1] - T[2 * t + 1];
+        int ok = 0;
+        /* first with the midpoints of the star's rim moved too (into the faces across it), then
+         * without them */
+        for (int rim = 1; rim >= 0 && !ok; --rim) {
+            /* the region, laid out in one frame (translations only: w is single-valued round a
+             * zero) from a child at z: the star's children, with `rim` also the faces holding a
+             * rim midpoint */
+            unsigned char *seen = inreg; /* 1: in the region, 2: reached */
+            for (int t = 0; t < nf; ++t) {
+                seen[t] = pmark[r->parent[t]];
+                for (int c = 0; c < 3 && rim && !seen[t]; ++c) {
+                    const int v = rm->tri[3 * t + c];
+                    seen[t] = v >= r->nv_in && nbm[r->vedge[2 * (v - r->nv_in)]] && nbm[r->vedge[2 * (v - r->nv_in) + 1]];
+                }
             }
-            ok = (q[2] - q[0]) * (q[5] - q[1]) - (q[3] - q[1]) * (q[4] - q[0]) > 0;
+            memset(has, 0, (size_t)nv);
+            int head = 0, tail = 0;
+            queue[tail++] = f0;
+            T[2 * f0] = T[2 * f0 + 1] = 0;
+            seen[f0] = 2;
+            while (head < tail) {
+                const int t = queue[head++];
+                for (int c = 0; c < 3; ++c) {
+                    const int v = rm->tri[3 * t + c];
+                    if (!has[v]) {
+                        has[v] = 1;
+                        wv[2 * v] = a->corner[6 * t + 2 * c] + T[2 * t];
+                        wv[2 * v + 1] = a->corner[6 * t + 2 * c + 1] + T[2 * t + 1];
+                    }
+                    const int g = rm->twin[3 * t + c];
+                    if (g < 0 || seen[g / 3] != 1) continue;
+                    seen[g / 3] = 2; /* to_face[3t + c] takes g's face's frame into t's */
+                    T[2 * (g / 3)] = T[2 * t] + a->to_face[3 * t + c].tx;
+                    T[2 * (g / 3) + 1] = T[2 * t + 1] + a->to_face[3 * t + c].ty;
+                    queue[tail++] = g / 3;
+                }
+            }
+            const double e = 1.0 / (k + 1), wz[2] = {wv[2 * z], wv[2 * z + 1]};
+            for (int m = r->nv_in; m < nv; ++m) {
+                const int ea = r->vedge[2 * (m - r->nv_in)], eb = r->vedge[2 * (m - r->nv_in) + 1];
+                if (!has[m] || !has[ea] || !has[eb] || (!rim && ea < r->nv_in && eb < r->nv_in && ea != z && eb != z))
+                    continue;
+                double za[2], zb[2];
+                zeta_root(wv[2 * ea] - wz[0], wv[2 * ea + 1] - wz[1], e, k, NULL, za);
+                zeta_root(wv[2 * eb] - wz[0], wv[2 * eb + 1] - wz[1], e, k, za, zb);
+                const double mx = 0.5 * (za[0] + zb[0]), my = 0.5 * (za[1] + zb[1]), rr = pow(hypot(mx, my), k + 1);
+                const double th = (k + 1) * atan2(my, mx);
+                wv[2 * m] = wz[0] + rr * cos(th);
+                wv[2 * m + 1] = wz[1] + rr * sin(th);
+            }
+            ok = 1;
+            for (int h = 0; h < tail && ok; ++h) {
+                const int t = queue[h];
+                double *q = a->corner + 6 * t;
+                for (int c = 0; c < 3; ++c) {
+                    q[2 * c] = wv[2 * rm->tri[3 * t + c]] - T[2 * t];
+                    q[2 * c + 1] = wv[2 * rm->tri[3 * t + c] + 1] - T[2 * t + 1];
+                }
+                ok = (q[2] - q[0]) * (q[5] - q[1]) - (q[3] - q[1]) * (q[4] - q[0]) > 0;
+            }
+            if (!ok) memcpy(a->corner, save, sizeof(double) * 6 * (size_t)nf);
         }
-        if (!ok) memcpy(a->corner, save, sizeof(double) * 6 * (size_t)nf);
-        else if (placed) ++*placed;
+        if (ok && placed) ++*placed;
     }
     for (int h = 0; h < 3 * nf; ++h) { /* the translations between children of two parents again */
         const int g = rm->twin[h], t = h / 3;
@@ -398,6 +415,7 @@ done:
     free(inreg);
     free(has);
     free(pmark);
+    free(nbm);
     return st;
 }
 

@@ -88,11 +88,12 @@ osdm_status osdm_atlas_refine(const osdm_refinement *r, const osdm_mesh *rm, con
  * spoke's midpoint goes to a 2^-(k+1) of it, not half): the linear subdivision of the
  * chart, where the star's faces span 4 pi / valence round the zero, gives refined faces
  * that wrap round it, the zeta-midpoints ones shaped as the surface's own (and as their
- * 3-D midpoints). The midpoints of the star's rim stay (the faces outside it are not
- * moved). Each moved vertex gets one displacement in every frame, so the translations
- * between frames stay valid (recomputed). A zero whose refined faces would not all stay
+ * 3-D midpoints). The midpoints of the star's rim move too, into the faces across it,
+ * unless that turns one of those faces over; then they stay at their chords' midpoints.
+ * Each moved vertex gets one displacement in every frame, so the translations between
+ * frames stay valid (recomputed). A zero whose refined faces would still not all stay
  * positively oriented keeps the linear subdivision. *placed (may be NULL): how many zeros
- * were placed. OSDM_ERR_OUT_OF_MEMORY. */
+ * were placed. A rigid atlas is left as it is. OSDM_ERR_OUT_OF_MEMORY. */
 osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh *rm, osdm_atlas *a, const int *zero,
                                       int nzero, int *placed, osdm_error *err);
 

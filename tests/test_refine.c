@@ -5,7 +5,8 @@
  * the angles of the plain bisections, which lose half their smallest angle a round), and
  * osdm_atlas_zeta_midpoints on a translation atlas in which the fan spans 4 pi round z
  * (a simple zero of the form: w = zeta^2): the refined vertices at the squares of their
- * edges' zeta-midpoints, computed here from the fan's own zeta, the star's rim kept. */
+ * edges' zeta-midpoints, computed here from the fan's own zeta, and the star's rim kept
+ * where moving it would flip the faces across it. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -20,16 +21,17 @@
 
 #define PI 3.14159265358979323846
 
-/* z = 0, v_i = 1..6 on the unit circle (60 degrees apart), u_i = 7..12 outside the link edges. */
-static osdm_mesh *fan(void)
+/* z = 0, v_i = 1..6 on the unit circle (60 degrees apart), u_i = 7..12 at radius `outer` on
+ * the bisectors, across the link edges. */
+static osdm_mesh *fan_at(double outer)
 {
     double pos[3 * 13] = {0};
     int tri[3 * 12];
     for (int i = 0; i < 6; ++i) {
         pos[3 * (1 + i)] = cos(PI / 3 * i);
         pos[3 * (1 + i) + 1] = sin(PI / 3 * i);
-        pos[3 * (7 + i)] = 1.8 * cos(PI / 3 * (i + 0.5));
-        pos[3 * (7 + i) + 1] = 1.8 * sin(PI / 3 * (i + 0.5));
+        pos[3 * (7 + i)] = outer * cos(PI / 3 * (i + 0.5));
+        pos[3 * (7 + i) + 1] = outer * sin(PI / 3 * (i + 0.5));
         const int a = 1 + i, b = 1 + (i + 1) % 6;
         tri[3 * i] = 0, tri[3 * i + 1] = a, tri[3 * i + 2] = b;
         tri[18 + 3 * i] = b, tri[18 + 3 * i + 1] = a, tri[18 + 3 * i + 2] = 7 + i;
@@ -40,6 +42,8 @@ static osdm_mesh *fan(void)
     assert_int_equal(osdm_mesh_create(&d, &m, &err), OSDM_OK);
     return m;
 }
+
+static osdm_mesh *fan(void) { return fan_at(1.8); }
 
 /* The angles of refined face t in 3-D, sorted. */
 static void angles3(const osdm_refinement *r, int t, double ang[3])
@@ -196,10 +200,11 @@ static void w_of(const osdm_mesh *rm, const osdm_atlas *a, int v, double w[2])
     fail_msg("vertex %d in no face", v);
 }
 
-static void test_zeta_midpoints(void **state)
+/* The fan refined twice, its zero's vertices placed: with the u_i at `outer`, the rim
+ * midpoints move (rim_moved) or, where that would flip the faces across the rim, stay. */
+static void check_zeta(double outer, int rim_moved)
 {
-    (void)state;
-    osdm_mesh *m = fan();
+    osdm_mesh *m = fan_at(outer);
     osdm_atlas a, ra;
     zero_atlas(m, &a);
     assert_true(fabs(a.angle_sum[0] - 4 * PI) < 1e-12);
@@ -214,16 +219,16 @@ static void test_zeta_midpoints(void **state)
     int placed = -1;
     assert_int_equal(osdm_atlas_zeta_midpoints(&r, rm, &ra, &zero, 1, &placed, &err), OSDM_OK);
     assert_int_equal(placed, 1);
-    /* zeta of every vertex: the input's from the 3-D plane, a refined vertex the 3-D midpoint of
-     * its edge (the fan is flat) except on the rim of the star, whose midpoints stay at the
-     * chord's in w */
+    /* a refined vertex belongs at the square of its 3-D position (zeta is the plane's
+     * coordinate and the refinement's positions are 3-D midpoints); a kept rim midpoint at
+     * its chord's midpoint in w */
     double worst = 0, worst_rim = 0;
     int nchecked = 0, nrim = 0;
     for (int v = r.nv_in; v < r.nv; ++v) {
         const int ea = r.vedge[2 * (v - r.nv_in)], eb = r.vedge[2 * (v - r.nv_in) + 1];
         double w[2], want[2];
         w_of(rm, &ra, v, w);
-        if (ea < r.nv_in && eb < r.nv_in && ea != 0 && eb != 0) {
+        if (!rim_moved && ea < r.nv_in && eb < r.nv_in && ea != 0 && eb != 0) {
             double wa[2], wb[2];
             w_of(rm, &ra, ea, wa);
             w_of(rm, &ra, eb, wb);
@@ -231,16 +236,16 @@ static void test_zeta_midpoints(void **state)
             ++nrim;
             continue;
         }
-        const double *p = r.pos + 3 * v; /* zeta = the 3-D midpoint here */
+        const double *p = r.pos + 3 * v;
         want[0] = p[0] * p[0] - p[1] * p[1];
         want[1] = 2 * p[0] * p[1];
         worst = fmax(worst, hypot(w[0] - want[0], w[1] - want[1]));
         ++nchecked;
     }
-    print_message("%d refined vertices at their zeta-midpoints to %.1e, %d rim midpoints at the chord's to %.1e\n",
-                  nchecked, worst, nrim, worst_rim);
-    assert_int_equal(nrim, 6);
-    assert_true(nchecked > 6);
+    print_message("outer vertices at %.1f: %d refined vertices at their zeta-midpoints to %.1e, %d rim midpoints "
+                  "kept at the chord's to %.1e\n", outer, nchecked, worst, nrim, worst_rim);
+    assert_int_equal(nrim, rim_moved ? 0 : 6);
+    assert_int_equal(nchecked, rim_moved ? 24 : 18);
     assert_true(worst < 1e-14);
     assert_true(worst_rim < 1e-15);
     /* a spoke's midpoint sits at a quarter of it in w (a half in zeta) */
@@ -272,12 +277,29 @@ static void test_zeta_midpoints(void **state)
     osdm_mesh_destroy(m);
 }
 
+/* u_i at 1.8: the rim's zeta-midpoints (0.75 of the way out in w) stay inside the faces
+ * across the rim (u_i at 3.24 in w) */
+static void test_zeta_midpoints(void **state)
+{
+    (void)state;
+    check_zeta(1.8, 1);
+}
+
+/* u_i at 0.8 (0.64 in w, still beyond the chord's 0.5): the rim's zeta-midpoints would flip
+ * the faces across the rim, so the rim stays and the star's inside is placed */
+static void test_zeta_midpoints_rim_kept(void **state)
+{
+    (void)state;
+    check_zeta(0.8, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_flip),
         cmocka_unit_test(test_split_star_red),
         cmocka_unit_test(test_zeta_midpoints),
+        cmocka_unit_test(test_zeta_midpoints_rim_kept),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
