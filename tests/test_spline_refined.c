@@ -5,7 +5,8 @@
  * across every edge of a fill face), derivatives against central differences there,
  * singular area <= 1 % with two rounds (reported beside the unrefined figure), and the
  * largest |H| in and near the disks against the surface's 95th percentile (two grids,
- * spline_fillcheck.h; the coarse one's figure bounded as a regression check). */
+ * spline_fillcheck.h; the coarse one's figure bounded as a regression check, the fine one's
+ * by issue 5's 3 x where a mesh meets it: eight.off). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -19,7 +20,9 @@
 
 #include "spline_fillcheck.h"
 
-static void check_refined(const char *name)
+/* meets_fine: the mesh meets issue 5's curvature figure on the fine grid too (in the disks
+ * and on the two rings of faces around them, at most 3 x the 95th percentile). */
+static void check_refined(const char *name, int meets_fine)
 {
     osdm_mesh *m = st_load_shared(name);
     assert_non_null(m);
@@ -60,10 +63,15 @@ static void check_refined(const char *name)
     assert_true(F.d2worst <= 1e-5);
     assert_true(F.dp <= 1e-9);
     assert_true(F.dn <= 1e-6);
-    /* Regression bound on the coarse grid's figure (1.55 / 1.02 / 2.17 x; 3holes was 14.1 x before
-     * zero placement, forms.h). Not issue 5's figure: the fine grid's, reported above, is 2.6 / 13 /
-     * 227 x in the disks (README, Status). */
+    /* Regression bound on the coarse grid's figure (0.23 / 1.11 / 1.29 x; 3holes was 14.1 x before
+     * zero placement, forms.h). Issue 5's figure is the fine grid's, reported above: 1.65 / 6.33 /
+     * 236 x in the disks and 2.98 / 15.0 / 1418 x around them (README, Status); eight.off meets it
+     * since the red, zeta-placed refinement (refine.h; 2.6 / 10 x with the bisections in w). */
     assert_true(F.hmax_fill <= 3 * F.p95);
+    if (meets_fine) {
+        assert_true(F.hfine_disk <= 3 * F.p95);
+        assert_true(F.hfine_near <= 3 * F.p95);
+    }
     st_free(&c);
     osdm_mesh_destroy(m);
 }
@@ -71,19 +79,19 @@ static void check_refined(const char *name)
 static void test_eight(void **state)
 {
     (void)state;
-    check_refined("eight.off");
+    check_refined("eight.off", 1);
 }
 
 static void test_3holes(void **state)
 {
     (void)state;
-    check_refined("3holes.off");
+    check_refined("3holes.off", 0);
 }
 
 static void test_fertility(void **state)
 {
     (void)state;
-    check_refined("fertility.off");
+    check_refined("fertility.off", 0);
 }
 
 int main(void)
