@@ -353,11 +353,10 @@ static osdm_status grow_atlas(osdm_atlas *a, int nf, int nv, osdm_error *err)
 #define SPLINE_POLE_STAR_AREA 2e-4 /* a pole's star is refined until at most this share of its component */
 #define SPLINE_POLE_ROUNDS 3
 
-/* Splits pole vertex v's star (osdm_refinement_split_star, bisections: the red split measured
+/* Splits pole vertex v's star (osdm_refinement_split_star by bisections: the red split measured
  * worse in decimated-knight's pole disk, 3.5 against 1.6 x the 95th percentile of |H|) until it
- * holds at most
- * SPLINE_POLE_STAR_AREA of its component's area (3-D; SPLINE_POLE_ROUNDS at most): the
- * removed star, and with it the fill, gets small. */
+ * holds at most SPLINE_POLE_STAR_AREA of its component's area (3-D; SPLINE_POLE_ROUNDS at most):
+ * the removed star, and with it the fill, gets small. */
 static double tri_area3(const double *pos, int a, int b, int c)
 {
     double n[3];
