@@ -143,9 +143,10 @@ static void test_split_star_red(void **state)
         else if (fabs(a[0] - PI / 6) < 1e-12 && fabs(a[1] - PI / 3) < 1e-12 && fabs(a[2] - PI / 2) < 1e-12) ++halves;
         else fail_msg("child %d of star face %d: angles %.6f %.6f %.6f", t, r.parent[t], a[0], a[1], a[2]);
     }
-    /* round 1: 4 per star face; round 2: the corner child in 4, the middle one halved */
-    assert_int_equal(equilateral, 6 * (3 + 4) - 6);
-    assert_int_equal(halves, 12);
+    /* per star face: round 1's two side children and its corner child's four from round 2
+     * equilateral, round 1's middle child halved */
+    assert_int_equal(equilateral, 6 * (2 + 4));
+    assert_int_equal(halves, 6 * 2);
     const double red = star_min_angle(&r), bis = star_min_angle(&b);
     print_message("smallest angle of the star faces' children after two rounds: red %.2f deg, bisection %.2f deg\n",
                   red * 180 / PI, bis * 180 / PI);
