@@ -43,19 +43,9 @@ static inline void st_rnd_uv(st_rng *r, double margin, double *u, double *v)
 
 static inline osdm_mesh *st_load_shared(const char *name)
 {
-    char path[1024];
-    tm_shared_path(name, path, sizeof path);
-    osdm_mesh_arrays a;
     osdm_error err = {OSDM_OK, ""};
-    osdm_status st = strstr(name, ".obj") ? osdm_read_obj(path, NULL, &a, &err) : osdm_read_off(path, NULL, &a, &err);
-    if (st) {
-        fprintf(stderr, "%s: %s\n", name, err.message);
-        return NULL;
-    }
-    osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
-    osdm_mesh *m = NULL;
-    if (osdm_mesh_create(&d, &m, &err)) fprintf(stderr, "%s: %s\n", name, err.message);
-    osdm_mesh_arrays_free(&a);
+    osdm_mesh *m = tm_load_shared(name, &err);
+    if (!m) fprintf(stderr, "%s: %s\n", name, err.message);
     return m;
 }
 

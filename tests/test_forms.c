@@ -11,7 +11,6 @@
 #include <string.h>
 
 #include "forms.h"
-#include "osdm/osdm_io.h"
 #include "test_meshes.h"
 
 typedef struct figures {
@@ -193,16 +192,9 @@ static void test_torus_chain(void **s)
 /* A mesh of ../shared/meshes (.obj or .off). */
 static osdm_mesh *load_shared(const char *name)
 {
-    char path[1024];
-    tm_shared_path(name, path, sizeof path);
-    osdm_mesh_arrays a;
     osdm_error err = {0, ""};
-    osdm_status st = strstr(name, ".obj") ? osdm_read_obj(path, NULL, &a, &err) : osdm_read_off(path, NULL, &a, &err);
-    if (st) fail_msg("%s: %s", name, err.message);
-    osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
-    osdm_mesh *m = NULL;
-    if (osdm_mesh_create(&d, &m, &err)) fail_msg("%s: %s", name, err.message);
-    osdm_mesh_arrays_free(&a);
+    osdm_mesh *m = tm_load_shared(name, &err);
+    if (!m) fail_msg("%s: %s", name, err.message);
     return m;
 }
 

@@ -1,10 +1,13 @@
-/* test_meshes.c: generated triangle meshes of known topology for the tests. */
+/* test_meshes.c: generated triangle meshes of known topology for the tests, and the
+ * shared meshes loaded. */
 #include "test_meshes.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "osdm/osdm_io.h"
 
 #define TM_PI 3.14159265358979323846
 
@@ -200,4 +203,18 @@ const char *tm_shared_path(const char *name, char *buf, int size)
 {
     snprintf(buf, (size_t)size, "%s/%s", OSDM_SHARED_MESHES, name);
     return buf;
+}
+
+osdm_mesh *tm_load_shared(const char *name, osdm_error *err)
+{
+    char path[1024];
+    tm_shared_path(name, path, sizeof path);
+    osdm_mesh_arrays a;
+    osdm_status st = strstr(name, ".obj") ? osdm_read_obj(path, NULL, &a, err) : osdm_read_off(path, NULL, &a, err);
+    if (st) return NULL;
+    osdm_mesh_desc d = {a.num_vertices, a.positions, a.num_faces, a.face_sizes, a.face_vertices};
+    osdm_mesh *m = NULL;
+    osdm_mesh_create(&d, &m, err);
+    osdm_mesh_arrays_free(&a);
+    return m;
 }

@@ -1,4 +1,4 @@
-/* test_meshes.h: generated triangle meshes of known topology, shared by the tests. */
+/* test_meshes.h: generated triangle meshes of known topology, and the shared meshes, for the tests. */
 #ifndef OSDM_TEST_MESHES_H
 #define OSDM_TEST_MESHES_H
 
@@ -30,5 +30,7 @@ void tm_free(test_mesh *t);
 osdm_mesh *tm_build(const test_mesh *t, osdm_error *err);
 /* Path of a mesh in ../shared/meshes. */
 const char *tm_shared_path(const char *name, char *buf, int size);
+/* The mesh of ../shared/meshes/name (.obj, else OFF); NULL (err filled) on failure. */
+osdm_mesh *tm_load_shared(const char *name, osdm_error *err);
 
 #endif
