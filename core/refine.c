@@ -234,6 +234,22 @@ int osdm_refinement_vertex_stencil(const osdm_refinement *r, int v, int *idx, do
     return n;
 }
 
+/* The transition across refined half-edge h of atlas a (its corners laid out): the identity
+ * between children of one parent (they share its frame) and off the domain, else a
+ * translation matching the shared vertex (translation atlases: it stays one) or the rigid map
+ * matching the shared edge. */
+static osdm_rigid2 refined_transition(const osdm_refinement *r, const osdm_mesh *rm, const osdm_atlas *a, int h)
+{
+    const int g = rm->twin[h], t = h / 3;
+    if (g < 0 || r->parent[g / 3] == r->parent[t] || !a->in_domain[t] || !a->in_domain[g / 3])
+        return osdm_rigid2_identity();
+    if (!a->translation_only) return osdm_atlas_rigid_across(a, h, g);
+    /* origin(h) is corner h % 3 of t and corner (g % 3 + 1) % 3 of g's face */
+    const double *p = a->corner + 6 * t + 2 * (h % 3), *q = a->corner + 6 * (g / 3) + 2 * ((g % 3 + 1) % 3);
+    const osdm_rigid2 m = {1, 0, p[0] - q[0], p[1] - q[1]};
+    return m;
+}
+
 osdm_status osdm_atlas_refine(const osdm_refinement *r, const osdm_mesh *rm, const osdm_atlas *a, osdm_atlas *out,
                               osdm_error *err)
 {
@@ -263,18 +279,7 @@ osdm_status osdm_atlas_refine(const osdm_refinement *r, const osdm_mesh *rm, con
         out->in_domain[t] = a->in_domain[P];
         out->flipped[t] = a->flipped[P];
     }
-    for (int h = 0; h < 3 * nf; ++h) {
-        const int g = rm->twin[h], T = h / 3;
-        out->to_face[h] = osdm_rigid2_identity();
-        if (g < 0 || r->parent[g / 3] == r->parent[T] || !out->in_domain[T] || !out->in_domain[g / 3]) continue;
-        if (out->translation_only) { /* origin(h) is corner h % 3 of T and corner (g % 3 + 1) % 3 of U */
-            const double *p = out->corner + 6 * T + 2 * (h % 3), *q = out->corner + 6 * (g / 3) + 2 * ((g % 3 + 1) % 3);
-            osdm_rigid2 m = {1, 0, p[0] - q[0], p[1] - q[1]};
-            out->to_face[h] = m;
-        } else {
-            out->to_face[h] = osdm_atlas_rigid_across(out, h, g);
-        }
-    }
+    for (int h = 0; h < 3 * nf; ++h) out->to_face[h] = refined_transition(r, rm, out, h);
     for (int v = 0; v < nv && v < a->nv; ++v) out->vertex_order[v] = a->vertex_order[v];
     osdm_atlas_angle_sums(rm, out);
     return OSDM_OK;
@@ -309,32 +314,32 @@ osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh 
     double *wv = malloc(sizeof(double) * 2 * (size_t)(nv + 1)), *T = malloc(sizeof(double) * 2 * (size_t)(nf + 1));
     double *save = malloc(sizeof(double) * 6 * (size_t)(nf + 1));
     int *queue = malloc(sizeof(int) * (size_t)(nf + 1));
-    unsigned char *inreg = calloc((size_t)nf + 1, 1), *has = calloc((size_t)nv + 1, 1);
+    /* seen: 1 in the region, 2 reached; has: a vertex laid out in wv */
+    unsigned char *seen = calloc((size_t)nf + 1, 1), *has = calloc((size_t)nv + 1, 1);
     unsigned char *pmark = calloc((size_t)r->nf_in + 1, 1), *nbm = calloc((size_t)nv + 1, 1);
     osdm_status st = OSDM_OK;
-    if (!wv || !T || !save || !queue || !inreg || !has || !pmark || !nbm) {
+    if (!wv || !T || !save || !queue || !seen || !has || !pmark || !nbm) {
         st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
         goto done;
     }
     for (int i = 0; i < nzero; ++i) {
         const int z = zero[i], k = z >= 0 && z < nv ? a->vertex_order[z] : 0;
         if (k < 1 || z >= r->nv_in) continue;
+        /* z's input star: an input face holds z iff one of its children has it as a corner
+         * (f0: the first such child); z's neighbours are the other input vertices of those children */
         int f0 = -1;
-        for (int t = 0; t < nf && f0 < 0; ++t)
-            for (int c = 0; c < 3; ++c)
-                if (rm->tri[3 * t + c] == z) f0 = t;
-        if (f0 < 0) continue;
-        /* z's input star: an input face holds z iff one of its children has it as a corner;
-         * z's neighbours are the other input vertices of those children */
         memset(pmark, 0, (size_t)r->nf_in);
         memset(nbm, 0, (size_t)nv);
         for (int t = 0; t < nf; ++t)
             for (int c = 0; c < 3; ++c)
-                if (rm->tri[3 * t + c] == z) pmark[r->parent[t]] = 1;
+                if (rm->tri[3 * t + c] == z) {
+                    pmark[r->parent[t]] = 1;
+                    if (f0 < 0) f0 = t;
+                }
+        if (f0 < 0) continue;
         for (int t = 0; t < nf; ++t)
             for (int c = 0; c < 3 && pmark[r->parent[t]]; ++c)
                 if (rm->tri[3 * t + c] < r->nv_in && rm->tri[3 * t + c] != z) nbm[rm->tri[3 * t + c]] = 1;
-        memcpy(save, a->corner, sizeof(double) * 6 * (size_t)nf);
         int ok = 0;
         /* first with the midpoints of the star's rim moved too (into the faces across it), then
          * without them */
@@ -342,7 +347,6 @@ osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh 
             /* the region, laid out in one frame (translations only: w is single-valued round a
              * zero) from a child at z: the star's children, with `rim` also the faces holding a
              * rim midpoint */
-            unsigned char *seen = inreg; /* 1: in the region, 2: reached */
             for (int t = 0; t < nf; ++t) {
                 seen[t] = pmark[r->parent[t]];
                 for (int c = 0; c < 3 && rim && !seen[t]; ++c) {
@@ -386,33 +390,29 @@ osdm_status osdm_atlas_zeta_midpoints(const osdm_refinement *r, const osdm_mesh 
                 wv[2 * m + 1] = wz[1] + rr * sin(th);
             }
             ok = 1;
-            for (int h = 0; h < tail && ok; ++h) {
+            int written = 0; /* the region's faces written, their old corners in save */
+            for (int h = 0; h < tail && ok; ++h, ++written) {
                 const int t = queue[h];
                 double *q = a->corner + 6 * t;
+                memcpy(save + 6 * h, q, sizeof(double) * 6);
                 for (int c = 0; c < 3; ++c) {
                     q[2 * c] = wv[2 * rm->tri[3 * t + c]] - T[2 * t];
                     q[2 * c + 1] = wv[2 * rm->tri[3 * t + c] + 1] - T[2 * t + 1];
                 }
                 ok = (q[2] - q[0]) * (q[5] - q[1]) - (q[3] - q[1]) * (q[4] - q[0]) > 0;
             }
-            if (!ok) memcpy(a->corner, save, sizeof(double) * 6 * (size_t)nf);
+            for (int h = 0; h < written && !ok; ++h) memcpy(a->corner + 6 * queue[h], save + 6 * h, sizeof(double) * 6);
         }
         if (ok && placed) ++*placed;
     }
-    for (int h = 0; h < 3 * nf; ++h) { /* the translations between children of two parents again */
-        const int g = rm->twin[h], t = h / 3;
-        if (g < 0 || r->parent[g / 3] == r->parent[t] || !a->in_domain[t] || !a->in_domain[g / 3]) continue;
-        const double *p = a->corner + 6 * t + 2 * (h % 3), *q = a->corner + 6 * (g / 3) + 2 * ((g % 3 + 1) % 3);
-        a->to_face[h].tx = p[0] - q[0];
-        a->to_face[h].ty = p[1] - q[1];
-    }
+    for (int h = 0; h < 3 * nf; ++h) a->to_face[h] = refined_transition(r, rm, a, h);
     osdm_atlas_angle_sums(rm, a);
 done:
     free(wv);
     free(T);
     free(save);
     free(queue);
-    free(inreg);
+    free(seen);
     free(has);
     free(pmark);
     free(nbm);
