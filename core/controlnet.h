@@ -77,6 +77,22 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
                                 const unsigned char *is_data, const unsigned char *fit_face, osdm_controlnet *cn,
                                 int *nfitted, osdm_error *err);
 
+/* Fitted control points without a development, for components where the chart fit does not
+ * apply (zeros of the form, flat-metric cones, a boundary of negative Euler characteristic):
+ * each control point homed on a face with fit_face[t] becomes the blossom, at its key's
+ * knots, of a moving-least-squares quadratic (linear for degree 1) in the tangent plane at
+ * its Greville site (normal: the area-weighted normals around the home face's corners),
+ * fitted to the data vertices in the rings around the home face (grown until they hold
+ * 3 K of them); the knots reach the plane through the home face's affine map from its chart
+ * to 3-D. Samples on another sheet over the plane (a vertex normal more than 60 degrees from
+ * the plane's, or a vertex more than 45 degrees off the plane seen from the site) are left
+ * out. Weights and damping as in osdm_controlnet_fit (constants and data linear in 3-D are
+ * reproduced: positions on a flat region stay on it). A row without a fit stays. Needs
+ * positions (none: nothing changes). *nfitted: the rows fitted. */
+osdm_status osdm_controlnet_fit_tangent(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                        const unsigned char *is_data, const unsigned char *fit_face,
+                                        osdm_controlnet *cn, int *nfitted, osdm_error *err);
+
 /* Control point of (face t, beta) (|beta| = n, beta over t's corners); -1 if t is not covered. */
 int osdm_controlnet_index(const osdm_controlnet *cn, const osdm_mesh *m, int t, const int beta[3]);
 

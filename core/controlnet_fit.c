@@ -468,3 +468,213 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
     free(order);
     return st;
 }
+
+/* ------------------------------------------- fits in the tangent plane (no development) */
+
+#define TAN_MAX_RINGS 8   /* rings of vertices around the home face searched for samples */
+#define TAN_MIN_COS 0.5   /* a sample's vertex normal within 60 degrees of the plane's normal */
+
+/* The vertices within `rings` rings of triangle t's corners, into nb (at most cap); their
+ * count, -1 past cap. stamp[v] == cur marks the vertices taken. */
+static int tangent_neighbourhood(const osdm_mesh *m, int t, int rings, int *stamp, int cur, int *nb, int cap)
+{
+    int n = 0;
+    for (int c = 0; c < 3; ++c) {
+        const int v = m->tri[3 * t + c];
+        if (stamp[v] == cur) continue;
+        stamp[v] = cur;
+        nb[n++] = v;
+    }
+    for (int r = 0, lo = 0; r < rings; ++r) {
+        const int hi = n;
+        for (int i = lo; i < hi; ++i) {
+            const int h0 = m->vert_he[nb[i]];
+            for (int h = h0; h >= 0;) {
+                for (int c = 0; c < 3; ++c) {
+                    const int v = m->tri[3 * osdm_he_face(h) + c];
+                    if (stamp[v] == cur) continue;
+                    if (n == cap) return -1;
+                    stamp[v] = cur;
+                    nb[n++] = v;
+                }
+                h = osdm_he_rotate_ccw(m, h);
+                if (h == h0) break;
+            }
+        }
+        lo = hi;
+    }
+    return n;
+}
+
+/* Sum of the area-weighted normals of the faces around v (its length: 0 if degenerate). */
+static double vertex_normal(const osdm_mesh *m, int v, double nrm[3])
+{
+    nrm[0] = nrm[1] = nrm[2] = 0;
+    const int h0 = m->vert_he[v];
+    for (int h = h0; h >= 0;) {
+        const int f = osdm_he_face(h);
+        double x[3];
+        osdm_mesh_tri_cross(m->pos, m->tri[3 * f], m->tri[3 * f + 1], m->tri[3 * f + 2], x);
+        for (int c = 0; c < 3; ++c) nrm[c] += x[c];
+        h = osdm_he_rotate_ccw(m, h);
+        if (h == h0) break;
+    }
+    return sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+}
+
+/* Two unit vectors completing the unit normal n to an orthonormal frame. */
+static void tangent_frame(const double n[3], double t1[3], double t2[3])
+{
+    const int ax = fabs(n[0]) <= fabs(n[1]) && fabs(n[0]) <= fabs(n[2]) ? 0 : (fabs(n[1]) <= fabs(n[2]) ? 1 : 2);
+    const double e[3] = {ax == 0, ax == 1, ax == 2};
+    t1[0] = n[1] * e[2] - n[2] * e[1];
+    t1[1] = n[2] * e[0] - n[0] * e[2];
+    t1[2] = n[0] * e[1] - n[1] * e[0];
+    const double l = sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
+    for (int c = 0; c < 3; ++c) t1[c] /= l;
+    t2[0] = n[1] * t1[2] - n[2] * t1[1];
+    t2[1] = n[2] * t1[0] - n[0] * t1[2];
+    t2[2] = n[0] * t1[1] - n[1] * t1[0];
+}
+
+/* Control point i's stencil by the tangent-plane fit (controlnet.h), into sv / sw; its
+ * length, 0 where there is no fit (then the row stays). */
+static int tangent_row(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k, const unsigned char *is_data,
+                       const osdm_controlnet *cn, int i, int K, int *stamp, int *cur, int *sv, double *sw)
+{
+    const int n = cn->degree, r0 = cn->stencil_offset[i], r1 = cn->stencil_offset[i + 1];
+    int beta[3], nb[FIT_MAX_PTS], ns = 0, nv = 0;
+    const int t = home_of(m, n, &cn->key[i], beta);
+    const int *tv = m->tri + 3 * t;
+    /* the samples: data vertices of the rings around the home face, grown until there are 3 K */
+    for (int rings = 1; rings <= TAN_MAX_RINGS; ++rings) {
+        nv = tangent_neighbourhood(m, t, rings, stamp, (*cur)++, nb, FIT_MAX_PTS);
+        if (nv < 0) break;
+        ns = 0;
+        for (int q = 0; q < nv; ++q) ns += is_data[nb[q]];
+        if (ns >= 3 * K) break;
+    }
+    if (nv <= 0 || ns < 2 * K) return 0;
+    double s[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, t1[3], t2[3], h = 0;
+    for (int q = r0; q < r1; ++q)
+        for (int c = 0; c < 3; ++c) s[c] += cn->stencil_weight[q] * m->pos[3 * (size_t)cn->stencil_index[q] + c];
+    for (int c = 0; c < 3; ++c) {
+        double vn[3];
+        vertex_normal(m, tv[c], vn);
+        for (int e = 0; e < 3; ++e) nrm[e] += vn[e];
+        const double *p = m->pos + 3 * (size_t)tv[c], *q = m->pos + 3 * (size_t)tv[(c + 1) % 3];
+        h = fmax(h, sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2])));
+    }
+    const double ln = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    if (!(ln > 0) || !(h > 0)) return 0;
+    for (int c = 0; c < 3; ++c) nrm[c] /= ln;
+    tangent_frame(nrm, t1, t2);
+    /* one sheet over the plane: a vertex whose surface turns away (normal more than 60 degrees
+     * from the plane's) or that lies more steeply off the plane than 45 degrees from the site
+     * belongs to a fold that no height function carries */
+    double sxy[2 * FIT_MAX_PTS];
+    ns = 0;
+    for (int q = 0; q < nv; ++q) {
+        if (!is_data[nb[q]]) continue;
+        const double *p = m->pos + 3 * (size_t)nb[q];
+        const double d[3] = {p[0] - s[0], p[1] - s[1], p[2] - s[2]};
+        const double x = d[0] * t1[0] + d[1] * t1[1] + d[2] * t1[2], y = d[0] * t2[0] + d[1] * t2[1] + d[2] * t2[2];
+        const double z = d[0] * nrm[0] + d[1] * nrm[1] + d[2] * nrm[2];
+        double vn[3];
+        const double lv = vertex_normal(m, nb[q], vn);
+        if (!(lv > 0) || vn[0] * nrm[0] + vn[1] * nrm[1] + vn[2] * nrm[2] < TAN_MIN_COS * lv || fabs(z) > hypot(x, y))
+            continue;
+        sv[ns] = nb[q];
+        sxy[2 * ns] = x / h;
+        sxy[2 * ns + 1] = y / h;
+        ++ns;
+    }
+    /* the key's knots, carried from the home face's chart into 3-D by its affine map and
+     * projected onto the plane */
+    const osdm_rigid2 id = osdm_rigid2_identity();
+    const double *c0 = a->corner + 6 * t;
+    const double D = (c0[2] - c0[0]) * (c0[5] - c0[1]) - (c0[3] - c0[1]) * (c0[4] - c0[0]);
+    if (D == 0) return 0;
+    double X[2 * (OSDM_DMS_MAX_DEGREE + 1)], x0[2] = {0, 0};
+    int nx = 0;
+    for (int c = 0; c < 3; ++c) {
+        double cloud[2 * (OSDM_DMS_MAX_DEGREE + 1)];
+        osdm_knots_of_vertex(m, a, k, 3 * t + c, &id, cloud);
+        for (int j = 0; j < beta[c]; ++j, ++nx) {
+            const double *x = cloud + 2 * j;
+            const double l1 = ((x[0] - c0[0]) * (c0[5] - c0[1]) - (x[1] - c0[1]) * (c0[4] - c0[0])) / D;
+            const double l2 = ((c0[2] - c0[0]) * (x[1] - c0[1]) - (c0[3] - c0[1]) * (x[0] - c0[0])) / D;
+            const double lam[3] = {1 - l1 - l2, l1, l2};
+            double P[3] = {0, 0, 0};
+            for (int r = 0; r < 3; ++r)
+                for (int e = 0; e < 3; ++e) P[e] += lam[r] * (m->pos[3 * (size_t)tv[r] + e] - s[e]);
+            X[2 * nx] = (P[0] * t1[0] + P[1] * t1[1] + P[2] * t1[2]) / h;
+            X[2 * nx + 1] = (P[0] * t2[0] + P[1] * t2[1] + P[2] * t2[2]) / h;
+            x0[0] += X[2 * nx] / n;
+            x0[1] += X[2 * nx + 1] / n;
+        }
+    }
+    if (!mls_weights(sxy, ns, NULL, x0, FIT_RADIUS, n, K, X, nx, sw)) return 0;
+    int cnt = 0;
+    for (int q = 0; q < ns; ++q)
+        if (sw[q] != 0) {
+            sv[cnt] = sv[q];
+            sw[cnt++] = sw[q];
+        }
+    return cnt;
+}
+
+osdm_status osdm_controlnet_fit_tangent(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
+                                        const unsigned char *is_data, const unsigned char *fit_face,
+                                        osdm_controlnet *cn, int *nfitted, osdm_error *err)
+{
+    const int n = cn->degree, ncp = cn->ncp, K = n >= 2 ? 6 : 3;
+    *nfitted = 0;
+    if (!m->pos || ncp == 0 || n < 1) return OSDM_OK;
+    int *stamp = malloc(sizeof(int) * (size_t)(m->nv + 1));
+    int *off = malloc(sizeof(int) * (size_t)(ncp + 1));
+    int cap = cn->stencil_offset[ncp] * 8 + 64, len = 0, cur = 0;
+    int *idx = malloc(sizeof(int) * (size_t)cap);
+    double *w = malloc(sizeof(double) * (size_t)cap);
+    osdm_status st = OSDM_OK;
+    if (!stamp || !off || !idx || !w) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int v = 0; !st && v < m->nv; ++v) stamp[v] = -1;
+    if (off) off[0] = 0;
+    for (int i = 0; i < ncp && !st; ++i) {
+        int sv[FIT_MAX_PTS], beta[3];
+        double sw[FIT_MAX_PTS];
+        const int t = home_of(m, n, &cn->key[i], beta);
+        int cnt = fit_face[t] ? tangent_row(m, a, k, is_data, cn, i, K, stamp, &cur, sv, sw) : 0;
+        if (cnt > 0) {
+            ++*nfitted;
+        } else { /* the row stays */
+            cnt = cn->stencil_offset[i + 1] - cn->stencil_offset[i];
+            memcpy(sv, cn->stencil_index + cn->stencil_offset[i], sizeof(int) * (size_t)cnt);
+            memcpy(sw, cn->stencil_weight + cn->stencil_offset[i], sizeof(double) * (size_t)cnt);
+        }
+        if (len + cnt > cap) {
+            cap = 2 * (len + cnt);
+            int *i2 = realloc(idx, sizeof(int) * (size_t)cap);
+            if (i2) idx = i2;
+            double *w2 = realloc(w, sizeof(double) * (size_t)cap);
+            if (w2) w = w2;
+            if (!i2 || !w2) {
+                st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+                break;
+            }
+        }
+        memcpy(idx + len, sv, sizeof(int) * (size_t)cnt);
+        memcpy(w + len, sw, sizeof(double) * (size_t)cnt);
+        len += cnt;
+        off[i + 1] = len;
+    }
+    free(stamp);
+    if (st) {
+        free(off);
+        free(idx);
+        free(w);
+        return st;
+    }
+    osdm_controlnet_set_stencils(cn, off, idx, w);
+    return OSDM_OK;
+}

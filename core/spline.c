@@ -76,39 +76,50 @@ static double now_s(void)
 
 static int vertex_stencil(const osdm_spline *s, int v, int *idx, double *w, int cap);
 
-/* OSDM_CONTROL_FIT: the control net's stencils fitted (controlnet.h) on the components
- * without singular points (zeros, cones, poles) and of Euler characteristic >= 0, from the
- * domain vertices that carry data of their own (input vertices and their copies, not
- * refinement midpoints or phantoms). */
+/* OSDM_CONTROL_FIT: the control net's stencils fitted (controlnet.h) from the domain vertices
+ * that carry data of their own (input vertices and their copies, not refinement midpoints or
+ * phantoms): by the chart fit on the components without singular points (zeros, cones, poles)
+ * and of Euler characteristic >= 0, by the tangent-plane fit on the others except those with a
+ * pole (the pole's fill takes the positions as they come: fitted ones spiked it, 200 x the
+ * 95th percentile of |H| on bunny.off against 53 x with Greville points). */
 static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osdm_error *err)
 {
     const osdm_mesh *dm = s->dm;
-    unsigned char *data = malloc((size_t)dm->nv + 1), *face = malloc((size_t)dm->nf + 1);
-    unsigned char *bad_in = calloc((size_t)mesh->ncomp + 1, 1), *bad_dom = calloc((size_t)dm->ncomp + 1, 1);
+    unsigned char *data = malloc((size_t)dm->nv + 1), *chart = malloc((size_t)dm->nf + 1);
+    unsigned char *tangent = malloc((size_t)dm->nf + 1);
+    unsigned char *kind_in = calloc((size_t)mesh->ncomp + 1, 1), *kind_dom = calloc((size_t)dm->ncomp + 1, 1);
     osdm_status st = OSDM_OK;
-    if (!data || !face || !bad_in || !bad_dom) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    if (!data || !chart || !tangent || !kind_in || !kind_dom)
+        st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     for (int v = 0; !st && v < dm->nv; ++v) {
         int idx[2];
         double w[2];
         data[v] = vertex_stencil(s, v, idx, w, 2) == 1;
     }
     if (!st) {
-        for (int i = 0; i < s->h.nsing; ++i) bad_in[s->h.sing[i].component] = 1;
-        for (int i = 0; i < s->ncones; ++i) bad_in[s->cones[i].component] = 1;
-        for (int i = 0; i < s->npoles; ++i) bad_in[mesh->vert_comp[s->pole_vertex[i]]] = 1;
+        /* per input component: 0 chart fit, 1 tangent-plane fit, 2 Greville */
+        for (int i = 0; i < s->h.nsing; ++i) kind_in[s->h.sing[i].component] = 1;
+        for (int i = 0; i < s->ncones; ++i) kind_in[s->cones[i].component] = 1;
         /* a boundary of negative Euler characteristic carries its curvature on the boundary:
          * the flat development overlaps itself there */
         for (int c = 0; c < mesh->ncomp; ++c)
-            if (2 - 2 * mesh->comp[c].genus - mesh->comp[c].boundary_loops < 0) bad_in[c] = 1;
-        for (int f = 0; f < mesh->nf && f < dm->nf; ++f)
-            if (bad_in[mesh->tri_comp[f]]) bad_dom[dm->tri_comp[f]] = 1;
-        for (int f = 0; f < dm->nf; ++f) face[f] = !bad_dom[dm->tri_comp[f]];
-        st = osdm_controlnet_fit(dm, &s->at, &s->kn, data, face, &s->cn, &s->control_fitted, err);
+            if (2 - 2 * mesh->comp[c].genus - mesh->comp[c].boundary_loops < 0) kind_in[c] = 1;
+        for (int i = 0; i < s->npoles; ++i) kind_in[mesh->vert_comp[s->pole_vertex[i]]] = 2;
+        for (int f = 0; f < mesh->nf && f < dm->nf; ++f) kind_dom[dm->tri_comp[f]] = kind_in[mesh->tri_comp[f]];
+        for (int f = 0; f < dm->nf; ++f) {
+            chart[f] = kind_dom[dm->tri_comp[f]] == 0;
+            tangent[f] = kind_dom[dm->tri_comp[f]] == 1;
+        }
+        st = osdm_controlnet_fit(dm, &s->at, &s->kn, data, chart, &s->cn, &s->control_fitted, err);
     }
+    int nt = 0;
+    if (!st) st = osdm_controlnet_fit_tangent(dm, &s->at, &s->kn, data, tangent, &s->cn, &nt, err);
+    s->control_fitted += nt;
     free(data);
-    free(face);
-    free(bad_in);
-    free(bad_dom);
+    free(chart);
+    free(tangent);
+    free(kind_in);
+    free(kind_dom);
     return st;
 }
 

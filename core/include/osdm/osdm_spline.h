@@ -84,7 +84,7 @@ typedef struct osdm_spline_options {
 } osdm_spline_options;
 
 #define OSDM_SPLINE_CELLS_MAX_FACES 250000
-#define OSDM_SPLINE_DEFAULT_SINGULAR_REFINEMENT 2
+#define OSDM_SPLINE_DEFAULT_SINGULAR_REFINEMENT 1
 
 void osdm_spline_options_default(osdm_spline_options *opt);
 
