@@ -79,9 +79,10 @@ static int vertex_stencil(const osdm_spline *s, int v, int *idx, double *w, int 
 /* OSDM_CONTROL_FIT: the control net's stencils fitted (controlnet.h) from the domain vertices
  * that carry data of their own (input vertices and their copies, not refinement midpoints or
  * phantoms): by the chart fit on the components without singular points (zeros, cones, poles)
- * and of Euler characteristic >= 0, by the tangent-plane fit on the others except those with a
- * pole (the pole's fill takes the positions as they come: fitted ones spiked it, 200 x the
- * 95th percentile of |H| on bunny.off against 53 x with Greville points). */
+ * and of Euler characteristic >= 0, by the tangent-plane fit on those with zeros of the form
+ * or a boundary of negative Euler characteristic; components with a cone of the flat metric or
+ * a pole keep Greville points (their fills took fitted positions badly: |H| 200 x the 95th
+ * percentile at bunny.off's pole against 53 x, 8,200 x at fertility.off's 14 pi cone). */
 static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osdm_error *err)
 {
     const osdm_mesh *dm = s->dm;
@@ -99,11 +100,11 @@ static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osd
     if (!st) {
         /* per input component: 0 chart fit, 1 tangent-plane fit, 2 Greville */
         for (int i = 0; i < s->h.nsing; ++i) kind_in[s->h.sing[i].component] = 1;
-        for (int i = 0; i < s->ncones; ++i) kind_in[s->cones[i].component] = 1;
         /* a boundary of negative Euler characteristic carries its curvature on the boundary:
          * the flat development overlaps itself there */
         for (int c = 0; c < mesh->ncomp; ++c)
             if (2 - 2 * mesh->comp[c].genus - mesh->comp[c].boundary_loops < 0) kind_in[c] = 1;
+        for (int i = 0; i < s->ncones; ++i) kind_in[s->cones[i].component] = 2;
         for (int i = 0; i < s->npoles; ++i) kind_in[mesh->vert_comp[s->pole_vertex[i]]] = 2;
         for (int f = 0; f < mesh->nf && f < dm->nf; ++f) kind_dom[dm->tri_comp[f]] = kind_in[mesh->tri_comp[f]];
         for (int f = 0; f < dm->nf; ++f) {

@@ -123,12 +123,30 @@ static void test_flat_disk_linear_precision(void **state)
     }
 }
 
+/* tm_grid(8) without two blocks of 2 x 2 squares: three boundary loops, Euler characteristic
+ * -1 (fitted control points there come from the tangent-plane fit, controlnet.h). */
+static test_mesh grid_with_two_holes(void)
+{
+    const int n = 8;
+    test_mesh t = tm_grid(n);
+    int k = 0;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const int hole = i >= 3 && i < 5 && ((j >= 1 && j < 3) || (j >= 5 && j < 7));
+            for (int q = 0; q < 2 && !hole; ++q, ++k) memmove(t.tri + 3 * k, t.tri + 3 * (2 * (i * n + j) + q), sizeof(int) * 3);
+        }
+    t.nf = k;
+    return t;
+}
+
 static void test_flat_grid_and_annulus_linear_precision(void **state)
 {
     (void)state;
     for (int k = OSDM_CONTROL_GREVILLE; k <= OSDM_CONTROL_FIT; ++k) {
         linear_precision(tm_grid(6), 0.3, "grid (corners of pi/2)", (osdm_control_kind)k);
         linear_precision(tm_annulus(4, 16), 0, "annulus (two boundary loops)", (osdm_control_kind)k);
+        linear_precision(grid_with_two_holes(), 0.2, "grid with two holes (Euler characteristic -1)",
+                         (osdm_control_kind)k);
     }
 }
 

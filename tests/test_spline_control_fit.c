@@ -1,10 +1,11 @@
 /* test_spline_control_fit.c: fitted control points (OSDM_CONTROL_FIT, core/controlnet_fit.c)
- * against the Greville ones. On the closed genus-1 dev meshes the fitted spline has no
- * curvature spikes along the mesh edges (the Greville spline's 99th percentile and maximum of
- * |H| fall by large factors, the maximum stays within a small factor of the 99th percentile)
- * and stays near the mesh; every stencil sums to 1; components with singular points keep
- * the Greville stencils exactly; a saved spline keeps its kind and stencils. (Linear precision
- * with fitted points: test_spline_boundary.) */
+ * against the Greville ones. On the closed genus-1 dev meshes the fitted spline (chart fit)
+ * has no curvature spikes along the mesh edges (the Greville spline's 99th percentile and
+ * maximum of |H| fall by large factors, the maximum stays within a small factor of the 99th
+ * percentile) and stays near the mesh; on eight.off (zeros of the form: the tangent-plane
+ * fit) the same, less strictly; every stencil sums to 1; components with a cone of the flat
+ * metric or a pole keep the Greville stencils exactly; a saved spline keeps its kind and
+ * stencils. (Linear precision with fitted points: test_spline_boundary.) */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -85,7 +86,8 @@ static void assert_same_stencils(const osdm_spline *a, const osdm_spline *b)
     assert_memory_equal(wa, wb, sizeof(double) * (size_t)oa[ncp]);
 }
 
-static void check_fair(const char *name)
+/* p99 and max: the fitted spline's |H| against the Greville one's, at most these fractions. */
+static void check_fair(const char *name, double p99, double max)
 {
     osdm_mesh *m = st_load_shared(name);
     assert_non_null(m);
@@ -95,7 +97,7 @@ static void check_fair(const char *name)
     osdm_spline_info in;
     osdm_spline_get_info(f.s, &in);
     assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
-    assert_int_equal(in.control_fitted, in.control_points); /* no singular point: every row fitted */
+    assert_int_equal(in.control_fitted, in.control_points); /* every row fitted */
     check_sums(f.s);
     const curv_figures cg = curvature(&g), cf = curvature(&f);
     /* the fitted surface stays near the Greville one (which follows the mesh to ~1e-3) */
@@ -112,8 +114,8 @@ static void check_fair(const char *name)
     print_message("%s: |H| x diagonal, Greville p99 %.1f max %.1f; fitted p99 %.1f max %.1f; the surfaces %.2e "
                   "of the diagonal apart\n",
                   name, cg.p99, cg.max, cf.p99, cf.max, dmax);
-    assert_true(cf.p99 < 0.3 * cg.p99);
-    assert_true(cf.max < 0.3 * cg.max);
+    assert_true(cf.p99 < p99 * cg.p99);
+    assert_true(cf.max < max * cg.max);
     assert_true(cf.max < 3 * cf.p99);
     assert_true(dmax < 1e-2);
     st_free(&g);
@@ -124,24 +126,35 @@ static void check_fair(const char *name)
 static void test_torus_is_fair(void **state)
 {
     (void)state;
-    check_fair("torus.off");
+    check_fair("torus.off", 0.3, 0.3);
 }
 
 static void test_knot_is_fair(void **state)
 {
     (void)state;
-    check_fair("knot.obj");
+    check_fair("knot.obj", 0.3, 0.3);
 }
 
-/* Components with singular points keep the Greville stencils, entry for entry. */
-static void test_singular_components_keep_greville(void **state)
+/* eight.off: two zeros of the form, the tangent-plane fit (measured: p99 102 -> 21, max 210 -> 51) */
+static void test_eight_is_fair(void **state)
 {
     (void)state;
-    osdm_mesh *m = st_load_shared("eight.off");
+    check_fair("eight.off", 0.4, 0.5);
+}
+
+/* Components with a cone of the flat metric or a pole keep the Greville stencils, entry for entry. */
+static void check_keeps_greville(const char *name, osdm_atlas_kind atlas)
+{
+    osdm_mesh *m = st_load_shared(name);
     assert_non_null(m);
     st_spline g, f;
-    build(&g, m, OSDM_CONTROL_GREVILLE);
-    build(&f, m, OSDM_CONTROL_FIT);
+    osdm_spline_options o;
+    osdm_spline_options_default(&o);
+    o.atlas = atlas;
+    o.control_points = OSDM_CONTROL_GREVILLE;
+    assert_int_equal(st_build_opts(&g, m, &o), 0);
+    o.control_points = OSDM_CONTROL_FIT;
+    assert_int_equal(st_build_opts(&f, m, &o), 0);
     osdm_spline_info in;
     osdm_spline_get_info(f.s, &in);
     assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
@@ -150,6 +163,13 @@ static void test_singular_components_keep_greville(void **state)
     st_free(&g);
     st_free(&f);
     osdm_mesh_destroy(m);
+}
+
+static void test_cones_and_poles_keep_greville(void **state)
+{
+    (void)state;
+    check_keeps_greville("eight.off", OSDM_ATLAS_CONE);        /* one cone of 6 pi */
+    check_keeps_greville("decimated-knight.off", OSDM_ATLAS_AUTO); /* genus 0: a pole */
 }
 
 /* A saved spline keeps the kind (OPTS) and the fitted stencils. */
@@ -181,7 +201,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_torus_is_fair),
         cmocka_unit_test(test_knot_is_fair),
-        cmocka_unit_test(test_singular_components_keep_greville),
+        cmocka_unit_test(test_eight_is_fair),
+        cmocka_unit_test(test_cones_and_poles_keep_greville),
         cmocka_unit_test(test_saved_keeps_kind),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

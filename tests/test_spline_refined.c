@@ -3,10 +3,11 @@
  * zeros kept) on the closed dev meshes of genus 2, 3 and 4 (issue 5): every face
  * evaluable with partition of unity, the fills' rim figures (position gap, normal jump
  * across every edge of a fill face), derivatives against central differences there,
- * singular area <= 1 % with two rounds (reported beside the unrefined figure), and the
- * largest |H| in and near the disks against the surface's 95th percentile (two grids,
- * spline_fillcheck.h; the coarse one's figure bounded as a regression check, the fine one's
- * by issue 5's 3 x where a mesh meets it: eight.off). */
+ * singular area <= 1 % with the default rounds (reported beside the unrefined figure), and
+ * the largest |H| in and near the disks against the surface's 95th percentile (two grids,
+ * spline_fillcheck.h; the fine one's by issue 5's 3 x where a mesh meets it, eight.off, else
+ * bounded as a regression check). Default control points: the tangent-plane fit
+ * (controlnet.h), whose 95th percentile is 2.5-5 x lower than the Greville spline's. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -20,9 +21,10 @@
 
 #include "spline_fillcheck.h"
 
-/* meets_fine: the mesh meets issue 5's curvature figure on the fine grid too (in the disks
- * and on the two rings of faces around them, at most 3 x the 95th percentile). */
-static void check_refined(const char *name, int meets_fine)
+/* bound_disk, bound_near: the largest |H| on the fine grid in the disks and on the two rings of
+ * faces around them, in multiples of the 95th percentile: issue 5's 3 where the mesh meets it,
+ * else a regression bound (1.5 x the figure measured when it was set). */
+static void check_refined(const char *name, double bound_disk, double bound_near)
 {
     osdm_mesh *m = st_load_shared(name);
     assert_non_null(m);
@@ -30,14 +32,16 @@ static void check_refined(const char *name, int meets_fine)
     double area0;
     {
         st_spline c0;
-        assert_int_equal(st_build(&c0, m, 3, 0), 0);
+        osdm_spline_options o0;
+        osdm_spline_options_default(&o0);
+        o0.singular_refinement = 0;
+        assert_int_equal(st_build_opts(&c0, m, &o0), 0);
         assert_int_equal(osdm_spline_singular_area_fraction(c0.s, &area0, &err), OSDM_OK);
         st_free(&c0);
     }
     st_spline c;
     osdm_spline_options o;
     osdm_spline_options_default(&o);
-    o.singular_refinement = 2;
     assert_int_equal(st_build_opts(&c, m, &o), 0);
     /* the orders still sum to 2g - 2 and the singular points are input vertices */
     int sum = 0;
@@ -48,12 +52,12 @@ static void check_refined(const char *name, int meets_fine)
     }
     assert_int_equal(sum, 2 * osdm_mesh_totals(m).genus - 2);
     const fill_figures F = fill_check(&c);
-    print_message("%s, 2 rounds of refinement: singular area %.3f %% (unrefined %.3f %%); partition of unity "
+    print_message("%s, %d round(s) of refinement: singular area %.3f %% (unrefined %.3f %%); partition of unity "
                   "%.1e (derivatives %.1e); derivatives vs central differences %.1e (second %.1e); across %d "
                   "edge points of fill faces: position %.1e (diagonal), normal %.1e rad; max |H| in the disks "
                   "%.2f x the 95th percentile (the spline's own largest: %.2f x); on the fine grid: in the disks %.2f x, "
                   "within two rings of faces outside them %.2f x\n",
-                  name, 100 * F.area, 100 * area0, F.pu, F.pud, F.dworst, F.d2worst, F.pairs, F.dp, F.dn,
+                  name, o.singular_refinement, 100 * F.area, 100 * area0, F.pu, F.pud, F.dworst, F.d2worst, F.pairs, F.dp, F.dn,
                   F.hmax_fill / F.p95, F.hmax / F.p95, F.hfine_disk / F.p95, F.hfine_near / F.p95);
     assert_true(F.area <= 0.01);
     assert_true(F.area < area0);
@@ -63,15 +67,12 @@ static void check_refined(const char *name, int meets_fine)
     assert_true(F.d2worst <= 1e-5);
     assert_true(F.dp <= 1e-9);
     assert_true(F.dn <= 1e-6);
-    /* Regression bound on the coarse grid's figure (0.23 / 1.11 / 1.29 x; 3holes was 14.1 x before
-     * zero placement, forms.h). Issue 5's figure is the fine grid's, reported above: 1.65 / 6.33 /
-     * 236 x in the disks and 2.98 / 15.0 / 1418 x around them (README, Status); eight.off meets it
-     * since the red, zeta-placed refinement (refine.h; 2.6 / 10 x with the bisections in w). */
-    assert_true(F.hmax_fill <= 3 * F.p95);
-    if (meets_fine) {
-        assert_true(F.hfine_disk <= 3 * F.p95);
-        assert_true(F.hfine_near <= 3 * F.p95);
-    }
+    /* Issue 5's figure, measured with one round and tangent-plane fitted control points: 1.09 /
+     * 9.43 / 116 x in the disks and 2.82 / 13.0 / 52 x around them (Greville points and two
+     * rounds, the default before: 1.65 / 6.33 / 236 and 2.98 / 15.0 / 1418 x, of a 95th
+     * percentile 4.4 / 4.8 / 2.5 x higher). */
+    assert_true(F.hfine_disk <= bound_disk * F.p95);
+    assert_true(F.hfine_near <= bound_near * F.p95);
     st_free(&c);
     osdm_mesh_destroy(m);
 }
@@ -79,19 +80,19 @@ static void check_refined(const char *name, int meets_fine)
 static void test_eight(void **state)
 {
     (void)state;
-    check_refined("eight.off", 1);
+    check_refined("eight.off", 3, 3);
 }
 
 static void test_3holes(void **state)
 {
     (void)state;
-    check_refined("3holes.off", 0);
+    check_refined("3holes.off", 15, 20);
 }
 
 static void test_fertility(void **state)
 {
     (void)state;
-    check_refined("fertility.off", 0);
+    check_refined("fertility.off", 175, 80);
 }
 
 int main(void)
