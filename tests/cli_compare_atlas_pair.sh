@@ -40,10 +40,11 @@ check "$(val atlas_pair_singular_points_holomorphic "$J")" 'x == 2' "eight.off: 
 for a in $(val atlas_pair_cone_angles_holomorphic "$J"); do
     check "$a" 'x - 4 * atan2(0, -1) < 1e-8 && 4 * atan2(0, -1) - x < 1e-8' "eight.off: holomorphic cone angle 4 pi"
 done
-# the surfaces differ (the same surface twice would give ~1e-16) but stay close: about
-# 2.2e-3 of the diagonal at these sizes, 2.4e-3 at the default ones
+# the surfaces differ (the same surface twice would give ~1e-16) but stay close: the
+# holomorphic side's control points are fitted (tangent-plane fit), the cone side's Greville
+# (a cone keeps them): RMS 1.2e-3 of the diagonal at these sizes (1.1e-4 with --control greville)
 check "$(val atlas_pair_hausdorff "$J")" 'x > 5e-4 && x < 5e-3' "eight.off: Hausdorff holomorphic <-> cone / diag"
-check "$(val atlas_pair_rms "$J")" 'x > 1e-5 && x < 1e-3' "eight.off: RMS holomorphic <-> cone / diag"
+check "$(val atlas_pair_rms "$J")" 'x > 1e-5 && x < 3e-3' "eight.off: RMS holomorphic <-> cone / diag"
 for k in holomorphic_to_cone_max cone_to_holomorphic_max; do
     check "$(val atlas_pair_$k "$J")" 'x > 0 && x < 5e-3' "eight.off: $k"
 done

@@ -47,13 +47,15 @@ typedef enum osdm_control_kind {
     OSDM_CONTROL_GREVILLE = 0, /* the mesh (piecewise linear) at each control point's Greville site:
                                   the spline hugs the polyhedron and bends in narrow strips along
                                   its edges (smooth, but faceted: curvature spikes there) */
-    OSDM_CONTROL_FIT = 1       /* a moving-least-squares cubic through the nearby vertices, taken at
-                                  each control point's knots (its blossom): a fair surface that
-                                  approximates the vertices, as Loop's does. Only on components
-                                  without singular points and of Euler characteristic >= 0
-                                  (tori, disks, annuli); the others (zeros, cones, a pole, or a
-                                  boundary carrying negative curvature, where the development
-                                  overlaps itself) keep the Greville points */
+    OSDM_CONTROL_FIT = 1       /* a moving-least-squares polynomial through the nearby vertices, taken
+                                  at each control point's knots (its blossom): a fair surface that
+                                  approximates the vertices, as Loop's does. On components without
+                                  singular points and of Euler characteristic >= 0 (tori, disks,
+                                  annuli) a cubic in the chart; on components with zeros of the
+                                  holomorphic form or a boundary of negative Euler characteristic a
+                                  quadratic in the tangent plane at each control point's site;
+                                  components with a cone of the flat metric or a pole keep the
+                                  Greville points (their fills took fitted positions badly) */
 } osdm_control_kind;
 
 typedef struct osdm_spline_options {
