@@ -2,9 +2,9 @@
  * against the Greville ones. On the closed genus-1 dev meshes the fitted spline (chart fit)
  * has no curvature spikes along the mesh edges (the Greville spline's 99th percentile and
  * maximum of |H| fall by large factors, the maximum stays within a small factor of the 99th
- * percentile) and stays near the mesh; on eight.off (zeros of the form: the tangent-plane
- * fit) the same, less strictly; every stencil sums to 1; components with a cone of the flat
- * metric or a pole keep the Greville stencils exactly; a saved spline keeps its kind and
+ * percentile) and stays near the mesh; on eight.off and 3holes.off (zeros of the form: the
+ * tangent-plane fit) the same, less strictly; every stencil sums to 1; components with a
+ * cone of the flat metric or a pole keep the Greville stencils exactly; a saved spline keeps its kind and
  * stencils. (Linear precision with fitted points: test_spline_boundary.) */
 #include <math.h>
 #include <setjmp.h>
@@ -30,9 +30,10 @@ typedef struct curv_figures {
     double p99, max; /* of |H| x diagonal over a grid of every face */
 } curv_figures;
 
-static curv_figures curvature(st_spline *c)
+/* on a lattice of G (G + 1) / 2 points per face */
+static curv_figures curvature(st_spline *c, int G)
 {
-    const int G = 6, nf = c->m->nf;
+    const int nf = c->m->nf;
     double *hs = malloc(sizeof(double) * (size_t)nf * G * G);
     int n = 0;
     for (int f = 0; f < nf; ++f)
@@ -86,8 +87,9 @@ static void assert_same_stencils(const osdm_spline *a, const osdm_spline *b)
     assert_memory_equal(wa, wb, sizeof(double) * (size_t)oa[ncp]);
 }
 
-/* p99 and max: the fitted spline's |H| against the Greville one's, at most these fractions. */
-static void check_fair(const char *name, double p99, double max)
+/* p99 and max: the fitted spline's |H| against the Greville one's, at most these fractions;
+ * peak: its maximum against its own 99th percentile, at most this; G: curvature's lattice. */
+static void check_fair(const char *name, double p99, double max, double peak, int G)
 {
     osdm_mesh *m = st_load_shared(name);
     assert_non_null(m);
@@ -99,7 +101,7 @@ static void check_fair(const char *name, double p99, double max)
     assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
     assert_int_equal(in.control_fitted, in.control_points); /* every row fitted */
     check_sums(f.s);
-    const curv_figures cg = curvature(&g), cf = curvature(&f);
+    const curv_figures cg = curvature(&g, G), cf = curvature(&f, G);
     /* the fitted surface stays near the Greville one (which follows the mesh to ~1e-3) */
     double dmax = 0;
     st_rng r = {5};
@@ -116,7 +118,7 @@ static void check_fair(const char *name, double p99, double max)
                   name, cg.p99, cg.max, cf.p99, cf.max, dmax);
     assert_true(cf.p99 < p99 * cg.p99);
     assert_true(cf.max < max * cg.max);
-    assert_true(cf.max < 3 * cf.p99);
+    assert_true(cf.max < peak * cf.p99);
     assert_true(dmax < 1e-2);
     st_free(&g);
     st_free(&f);
@@ -126,20 +128,31 @@ static void check_fair(const char *name, double p99, double max)
 static void test_torus_is_fair(void **state)
 {
     (void)state;
-    check_fair("torus.off", 0.3, 0.3);
+    check_fair("torus.off", 0.3, 0.3, 3, 6);
 }
 
 static void test_knot_is_fair(void **state)
 {
     (void)state;
-    check_fair("knot.obj", 0.3, 0.3);
+    check_fair("knot.obj", 0.3, 0.3, 3, 6);
 }
 
 /* eight.off: two zeros of the form, the tangent-plane fit (measured: p99 102 -> 21, max 210 -> 51) */
 static void test_eight_is_fair(void **state)
 {
     (void)state;
-    check_fair("eight.off", 0.4, 0.5);
+    check_fair("eight.off", 0.4, 0.5, 3, 6);
+}
+
+/* 3holes.off: four zeros, and a place where the surface folds back within three rings of
+ * vertices (a fit that took the other sheet's vertices made |H| x diag 3.6e4 there). The
+ * fitted spline's largest |H| sits at that fold, about 18 x its 99th percentile (Loop's
+ * largest is 2 x its own there, 29 against the fit's 300): the bounds are regression bounds
+ * (measured 0.28, 0.47, 18.6). */
+static void test_3holes_is_fair(void **state)
+{
+    (void)state;
+    check_fair("3holes.off", 0.35, 0.6, 25, 4);
 }
 
 /* Components with a cone of the flat metric or a pole keep the Greville stencils, entry for entry. */
@@ -202,6 +215,7 @@ int main(void)
         cmocka_unit_test(test_torus_is_fair),
         cmocka_unit_test(test_knot_is_fair),
         cmocka_unit_test(test_eight_is_fair),
+        cmocka_unit_test(test_3holes_is_fair),
         cmocka_unit_test(test_cones_and_poles_keep_greville),
         cmocka_unit_test(test_saved_keeps_kind),
     };
