@@ -78,7 +78,7 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
                                 int *nfitted, osdm_error *err);
 
 /* Fitted control points without a development, for components where the chart fit does not
- * apply (zeros of the form, flat-metric cones, a boundary of negative Euler characteristic):
+ * apply (zeros of the form, a boundary of negative Euler characteristic; spline.c chooses):
  * each control point homed on a face with fit_face[t] becomes the blossom, at its key's
  * knots, of a moving-least-squares quadratic (linear for degree 1) in the tangent plane at
  * its Greville site (normal: the area-weighted normals around the home face's corners),
