@@ -563,7 +563,8 @@ static int tangent_row(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots
         vertex_normal(m, tv[c], vn);
         for (int e = 0; e < 3; ++e) nrm[e] += vn[e];
         const double *p = m->pos + 3 * (size_t)tv[c], *q = m->pos + 3 * (size_t)tv[(c + 1) % 3];
-        h = fmax(h, sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2])));
+        const double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+        h = fmax(h, sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
     }
     const double ln = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
     if (!(ln > 0) || !(h > 0)) return 0;

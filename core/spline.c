@@ -82,7 +82,8 @@ static int vertex_stencil(const osdm_spline *s, int v, int *idx, double *w, int 
  * and of Euler characteristic >= 0, by the tangent-plane fit on those with zeros of the form
  * or a boundary of negative Euler characteristic; components with a cone of the flat metric or
  * a pole keep Greville points (their fills took fitted positions badly: |H| 200 x the 95th
- * percentile at bunny.off's pole against 53 x, 8,200 x at fertility.off's 14 pi cone). */
+ * percentile in bunny.off's pole fill, where the Greville spline's largest anywhere is 53 x;
+ * 8,200 x at fertility.off's 14 pi cone). */
 static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osdm_error *err)
 {
     const osdm_mesh *dm = s->dm;

@@ -133,7 +133,8 @@ static test_mesh grid_with_two_holes(void)
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
             const int hole = i >= 3 && i < 5 && ((j >= 1 && j < 3) || (j >= 5 && j < 7));
-            for (int q = 0; q < 2 && !hole; ++q, ++k) memmove(t.tri + 3 * k, t.tri + 3 * (2 * (i * n + j) + q), sizeof(int) * 3);
+            for (int q = 0; q < 2 && !hole; ++q, ++k)
+                memmove(t.tri + 3 * k, t.tri + 3 * (2 * (i * n + j) + q), sizeof(int) * 3);
         }
     t.nf = k;
     return t;

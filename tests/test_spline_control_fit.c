@@ -4,8 +4,8 @@
  * maximum of |H| fall by large factors, the maximum stays within a small factor of the 99th
  * percentile) and stays near the mesh; on eight.off and 3holes.off (zeros of the form: the
  * tangent-plane fit) the same, less strictly; every stencil sums to 1; components with a
- * cone of the flat metric or a pole keep the Greville stencils exactly; a saved spline keeps its kind and
- * stencils. (Linear precision with fitted points: test_spline_boundary.) */
+ * cone of the flat metric or a pole keep the Greville stencils exactly; a saved spline
+ * keeps its kind and stencils. (Linear precision with fitted points: test_spline_boundary.) */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

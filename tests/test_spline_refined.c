@@ -57,8 +57,8 @@ static void check_refined(const char *name, double bound_disk, double bound_near
                   "edge points of fill faces: position %.1e (diagonal), normal %.1e rad; max |H| in the disks "
                   "%.2f x the 95th percentile (the spline's own largest: %.2f x); on the fine grid: in the disks %.2f x, "
                   "within two rings of faces outside them %.2f x\n",
-                  name, o.singular_refinement, 100 * F.area, 100 * area0, F.pu, F.pud, F.dworst, F.d2worst, F.pairs, F.dp, F.dn,
-                  F.hmax_fill / F.p95, F.hmax / F.p95, F.hfine_disk / F.p95, F.hfine_near / F.p95);
+                  name, o.singular_refinement, 100 * F.area, 100 * area0, F.pu, F.pud, F.dworst, F.d2worst, F.pairs,
+                  F.dp, F.dn, F.hmax_fill / F.p95, F.hmax / F.p95, F.hfine_disk / F.p95, F.hfine_near / F.p95);
     assert_true(F.area <= 0.01);
     assert_true(F.area < area0);
     assert_true(F.pu <= 1e-12);
