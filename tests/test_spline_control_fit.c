@@ -4,8 +4,8 @@
  * maximum of |H| fall by large factors, the maximum stays within a small factor of the 99th
  * percentile) and stays near the mesh; on eight.off and 3holes.off (zeros of the form: the
  * tangent-plane fit) the same, less strictly; every stencil sums to 1; components with a
- * cone of the flat metric or a pole keep the Greville stencils exactly; a saved spline
- * keeps its kind and stencils. (Linear precision with fitted points: test_spline_boundary.) */
+ * cone of the flat metric keep the Greville stencils exactly, a pole's within 5 edge lengths
+ * of it; a saved spline keeps its kind and stencils. (Linear precision with fitted points: test_spline_boundary.) */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -155,19 +155,24 @@ static void test_3holes_is_fair(void **state)
     check_fair("3holes.off", 0.35, 0.6, 25, 4);
 }
 
-/* Components with a cone of the flat metric or a pole keep the Greville stencils, entry for entry. */
-static void check_keeps_greville(const char *name, osdm_atlas_kind atlas)
+static void build_atlas(st_spline *c, osdm_mesh *m, osdm_atlas_kind atlas, osdm_control_kind kind)
 {
-    osdm_mesh *m = st_load_shared(name);
-    assert_non_null(m);
-    st_spline g, f;
     osdm_spline_options o;
     osdm_spline_options_default(&o);
     o.atlas = atlas;
-    o.control_points = OSDM_CONTROL_GREVILLE;
-    assert_int_equal(st_build_opts(&g, m, &o), 0);
-    o.control_points = OSDM_CONTROL_FIT;
-    assert_int_equal(st_build_opts(&f, m, &o), 0);
+    o.control_points = kind;
+    assert_int_equal(st_build_opts(c, m, &o), 0);
+}
+
+/* A component with a cone of the flat metric keeps the Greville stencils, entry for entry. */
+static void test_cones_keep_greville(void **state)
+{
+    (void)state;
+    osdm_mesh *m = st_load_shared("eight.off");
+    assert_non_null(m);
+    st_spline g, f;
+    build_atlas(&g, m, OSDM_ATLAS_CONE, OSDM_CONTROL_GREVILLE); /* one cone of 6 pi */
+    build_atlas(&f, m, OSDM_ATLAS_CONE, OSDM_CONTROL_FIT);
     osdm_spline_info in;
     osdm_spline_get_info(f.s, &in);
     assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
@@ -178,11 +183,61 @@ static void check_keeps_greville(const char *name, osdm_atlas_kind atlas)
     osdm_mesh_destroy(m);
 }
 
-static void test_cones_and_poles_keep_greville(void **state)
+/* A genus-0 component's pole: within 5 mean edge lengths (of the pole's star) of the pole the
+ * rows are the Greville rows, entry for entry; farther out they are the tangent-plane fit's
+ * (blended in up to 10 edge lengths), so some differ; every row sums to 1. */
+static void test_pole_keeps_greville_near_it(void **state)
 {
     (void)state;
-    check_keeps_greville("eight.off", OSDM_ATLAS_CONE);        /* one cone of 6 pi */
-    check_keeps_greville("decimated-knight.off", OSDM_ATLAS_AUTO); /* genus 0: a pole */
+    osdm_mesh *m = st_load_shared("decimated-knight.off");
+    assert_non_null(m);
+    st_spline g, f;
+    build_atlas(&g, m, OSDM_ATLAS_AUTO, OSDM_CONTROL_GREVILLE);
+    build_atlas(&f, m, OSDM_ATLAS_AUTO, OSDM_CONTROL_FIT);
+    check_sums(f.s);
+    const int pv = osdm_spline_singular_point_at(f.s, 0).vertex;
+    const double *pos = osdm_mesh_positions(m), *z = pos + 3 * (size_t)pv;
+    double L = 0;
+    int nl = 0;
+    for (int h = m->vert_he[pv], h0 = h; h >= 0;) {
+        L += osdm_mesh_he_length(m, h);
+        ++nl;
+        h = osdm_he_rotate_ccw(m, h);
+        if (h == h0) break;
+    }
+    L /= nl;
+    const int *og, *ig, *of, *iff;
+    const double *wg, *wf;
+    osdm_spline_control_stencils(g.s, &og, &ig, &wg);
+    osdm_spline_control_stencils(f.s, &of, &iff, &wf);
+    const int ncp = osdm_spline_num_control_points(g.s);
+    assert_int_equal(osdm_spline_num_control_points(f.s), ncp);
+    int near = 0, differ = 0;
+    for (int i = 0; i < ncp; ++i) {
+        double site[3] = {0, 0, 0};
+        for (int k = og[i]; k < og[i + 1]; ++k)
+            for (int c = 0; c < 3; ++c) site[c] += wg[k] * pos[3 * (size_t)ig[k] + c];
+        const double d = sqrt((site[0] - z[0]) * (site[0] - z[0]) + (site[1] - z[1]) * (site[1] - z[1]) +
+                              (site[2] - z[2]) * (site[2] - z[2])) / L;
+        const int same = of[i + 1] - of[i] == og[i + 1] - og[i] &&
+                         !memcmp(iff + of[i], ig + og[i], sizeof(int) * (size_t)(og[i + 1] - og[i])) &&
+                         !memcmp(wf + of[i], wg + og[i], sizeof(double) * (size_t)(og[i + 1] - og[i]));
+        if (d < 4.9) {
+            ++near;
+            assert_true(same);
+        }
+        differ += !same;
+    }
+    osdm_spline_info in;
+    osdm_spline_get_info(f.s, &in);
+    print_message("decimated-knight.off: %d of %d rows fitted (blended), %d rows within 5 edge lengths of the pole "
+                  "kept\n", differ, ncp, near);
+    assert_true(near > 0);
+    assert_true(differ > ncp / 4); /* 2,009 of 5,065: the knight is small against its pole star's edges */
+    assert_int_equal(in.control_fitted, differ);
+    st_free(&g);
+    st_free(&f);
+    osdm_mesh_destroy(m);
 }
 
 /* A saved spline keeps the kind (OPTS) and the fitted stencils. */
@@ -216,7 +271,8 @@ int main(void)
         cmocka_unit_test(test_knot_is_fair),
         cmocka_unit_test(test_eight_is_fair),
         cmocka_unit_test(test_3holes_is_fair),
-        cmocka_unit_test(test_cones_and_poles_keep_greville),
+        cmocka_unit_test(test_cones_keep_greville),
+        cmocka_unit_test(test_pole_keeps_greville_near_it),
         cmocka_unit_test(test_saved_keeps_kind),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
