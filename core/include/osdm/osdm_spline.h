@@ -53,9 +53,12 @@ typedef enum osdm_control_kind {
                                   singular points and of Euler characteristic >= 0 (tori, disks,
                                   annuli) a cubic in the chart; on components with zeros of the
                                   holomorphic form or a boundary of negative Euler characteristic a
-                                  quadratic in the tangent plane at each control point's site;
-                                  components with a cone of the flat metric or a pole keep the
-                                  Greville points (their fills took fitted positions badly) */
+                                  quadratic in the tangent plane at each control point's site,
+                                  on genus-0 components the same blended into the Greville
+                                  points between 5 and 10 edge lengths from the pole (Greville
+                                  nearer); components with a cone of the flat metric keep the
+                                  Greville points (fills at cones and poles took fitted
+                                  positions badly) */
 } osdm_control_kind;
 
 typedef struct osdm_spline_options {
