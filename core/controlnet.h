@@ -78,8 +78,9 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
                                 int *nfitted, osdm_error *err);
 
 /* Fitted control points without a development, for components where the chart fit does not
- * apply (zeros of the form, a boundary of negative Euler characteristic; spline.c chooses):
- * each control point homed on a face with fit_face[t] becomes the blossom, at its key's
+ * apply (zeros of the form, a boundary of negative Euler characteristic, away from a pole;
+ * spline.c chooses): each control point homed on a face with fit_face[t] becomes the
+ * blossom, at its key's
  * knots, of a moving-least-squares quadratic (linear for degree 1) in the tangent plane at
  * its Greville site (normal: the area-weighted normals around the home face's corners),
  * fitted to the data vertices in the rings around the home face (grown until they hold
@@ -87,11 +88,13 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
  * to 3-D. Samples on another sheet over the plane (a vertex normal more than 60 degrees from
  * the plane's, or a vertex more than 45 degrees off the plane seen from the site) are left
  * out. Weights and damping as in osdm_controlnet_fit (constants and data linear in 3-D are
- * reproduced: positions on a flat region stay on it). A row without a fit stays. Needs
- * positions (none: nothing changes). *nfitted: the rows fitted. */
+ * reproduced: positions on a flat region stay on it). blend (NULL: all 1): per control point,
+ * the fitted row is blend[i] fit + (1 - blend[i]) the row it replaces (0: the row stays, not
+ * fitted). A row without a fit stays. Needs positions (none: nothing changes). *nfitted: the
+ * rows fitted (blend > 0). */
 osdm_status osdm_controlnet_fit_tangent(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
                                         const unsigned char *is_data, const unsigned char *fit_face,
-                                        osdm_controlnet *cn, int *nfitted, osdm_error *err);
+                                        const double *blend, osdm_controlnet *cn, int *nfitted, osdm_error *err);
 
 /* Control point of (face t, beta) (|beta| = n, beta over t's corners); -1 if t is not covered. */
 int osdm_controlnet_index(const osdm_controlnet *cn, const osdm_mesh *m, int t, const int beta[3]);

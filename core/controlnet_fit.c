@@ -474,52 +474,46 @@ osdm_status osdm_controlnet_fit(const osdm_mesh *m, const osdm_atlas *a, const o
 #define TAN_MAX_RINGS 8   /* rings of vertices around the home face searched for samples */
 #define TAN_MIN_COS 0.5   /* a sample's vertex normal within 60 degrees of the plane's normal */
 
-/* The vertices within `rings` rings of triangle t's corners, into nb (at most cap); their
- * count, -1 past cap. stamp[v] == cur marks the vertices taken. */
-static int tangent_neighbourhood(const osdm_mesh *m, int t, int rings, int *stamp, int cur, int *nb, int cap)
+/* Appends to nb the vertices around nb[lo .. n) not yet marked (stamp[v] == cur marks the
+ * vertices taken): one more ring. The new count, -1 past cap. */
+static int tangent_ring(const osdm_mesh *m, int lo, int n, int *stamp, int cur, int *nb, int cap)
 {
-    int n = 0;
-    for (int c = 0; c < 3; ++c) {
-        const int v = m->tri[3 * t + c];
-        if (stamp[v] == cur) continue;
-        stamp[v] = cur;
-        nb[n++] = v;
-    }
-    for (int r = 0, lo = 0; r < rings; ++r) {
-        const int hi = n;
-        for (int i = lo; i < hi; ++i) {
-            const int h0 = m->vert_he[nb[i]];
-            for (int h = h0; h >= 0;) {
-                for (int c = 0; c < 3; ++c) {
-                    const int v = m->tri[3 * osdm_he_face(h) + c];
-                    if (stamp[v] == cur) continue;
-                    if (n == cap) return -1;
-                    stamp[v] = cur;
-                    nb[n++] = v;
-                }
-                h = osdm_he_rotate_ccw(m, h);
-                if (h == h0) break;
+    const int hi = n;
+    for (int i = lo; i < hi; ++i) {
+        const int h0 = m->vert_he[nb[i]];
+        for (int h = h0; h >= 0;) {
+            for (int c = 0; c < 3; ++c) {
+                const int v = m->tri[3 * osdm_he_face(h) + c];
+                if (stamp[v] == cur) continue;
+                if (n == cap) return -1;
+                stamp[v] = cur;
+                nb[n++] = v;
             }
+            h = osdm_he_rotate_ccw(m, h);
+            if (h == h0) break;
         }
-        lo = hi;
     }
     return n;
 }
 
-/* Sum of the area-weighted normals of the faces around v (its length: 0 if degenerate). */
-static double vertex_normal(const osdm_mesh *m, int v, double nrm[3])
+/* Per vertex: the sum of the area-weighted normals of the faces around it, into vn[4 v .. 4 v + 2],
+ * and its length at vn[4 v + 3] (0 where degenerate or unused). */
+static void vertex_normals(const osdm_mesh *m, double *vn)
 {
-    nrm[0] = nrm[1] = nrm[2] = 0;
-    const int h0 = m->vert_he[v];
-    for (int h = h0; h >= 0;) {
-        const int f = osdm_he_face(h);
-        double x[3];
-        osdm_mesh_tri_cross(m->pos, m->tri[3 * f], m->tri[3 * f + 1], m->tri[3 * f + 2], x);
-        for (int c = 0; c < 3; ++c) nrm[c] += x[c];
-        h = osdm_he_rotate_ccw(m, h);
-        if (h == h0) break;
+    for (int v = 0; v < m->nv; ++v) {
+        double *nrm = vn + 4 * (size_t)v;
+        nrm[0] = nrm[1] = nrm[2] = 0;
+        const int h0 = m->vert_he[v];
+        for (int h = h0; h >= 0;) {
+            const int f = osdm_he_face(h);
+            double x[3];
+            osdm_mesh_tri_cross(m->pos, m->tri[3 * f], m->tri[3 * f + 1], m->tri[3 * f + 2], x);
+            for (int c = 0; c < 3; ++c) nrm[c] += x[c];
+            h = osdm_he_rotate_ccw(m, h);
+            if (h == h0) break;
+        }
+        nrm[3] = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
     }
-    return sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
 }
 
 /* Two unit vectors completing the unit normal n to an orthonormal frame. */
@@ -538,30 +532,38 @@ static void tangent_frame(const double n[3], double t1[3], double t2[3])
 }
 
 /* Control point i's stencil by the tangent-plane fit (controlnet.h), into sv / sw; its
- * length, 0 where there is no fit (then the row stays). */
+ * length, 0 where there is no fit (then the row stays). vn: vertex_normals. stamp: one
+ * int per vertex, *cur a value no vertex has yet. */
 static int tangent_row(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k, const unsigned char *is_data,
-                       const osdm_controlnet *cn, int i, int K, int *stamp, int *cur, int *sv, double *sw)
+                       const double *vn, const osdm_controlnet *cn, int i, int K, int *stamp, int *cur, int *sv,
+                       double *sw)
 {
     const int n = cn->degree, r0 = cn->stencil_offset[i], r1 = cn->stencil_offset[i + 1];
     int beta[3], nb[FIT_MAX_PTS], ns = 0, nv = 0;
     const int t = home_of(m, n, &cn->key[i], beta);
     const int *tv = m->tri + 3 * t;
     /* the samples: data vertices of the rings around the home face, grown until there are 3 K */
-    for (int rings = 1; rings <= TAN_MAX_RINGS; ++rings) {
-        nv = tangent_neighbourhood(m, t, rings, stamp, (*cur)++, nb, FIT_MAX_PTS);
+    const int mark = (*cur)++;
+    for (int c = 0; c < 3; ++c)
+        if (stamp[tv[c]] != mark) {
+            stamp[tv[c]] = mark;
+            ns += is_data[tv[c]];
+            nb[nv++] = tv[c];
+        }
+    for (int rings = 1, lo = 0; rings <= TAN_MAX_RINGS; ++rings) {
+        const int hi = nv;
+        nv = tangent_ring(m, lo, hi, stamp, mark, nb, FIT_MAX_PTS);
         if (nv < 0) break;
-        ns = 0;
-        for (int q = 0; q < nv; ++q) ns += is_data[nb[q]];
+        for (int q = hi; q < nv; ++q) ns += is_data[nb[q]];
         if (ns >= 3 * K) break;
+        lo = hi;
     }
     if (nv <= 0 || ns < 2 * K) return 0;
     double s[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, t1[3], t2[3], h = 0;
     for (int q = r0; q < r1; ++q)
         for (int c = 0; c < 3; ++c) s[c] += cn->stencil_weight[q] * m->pos[3 * (size_t)cn->stencil_index[q] + c];
     for (int c = 0; c < 3; ++c) {
-        double vn[3];
-        vertex_normal(m, tv[c], vn);
-        for (int e = 0; e < 3; ++e) nrm[e] += vn[e];
+        for (int e = 0; e < 3; ++e) nrm[e] += vn[4 * (size_t)tv[c] + e];
         const double *p = m->pos + 3 * (size_t)tv[c], *q = m->pos + 3 * (size_t)tv[(c + 1) % 3];
         const double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
         h = fmax(h, sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
@@ -577,13 +579,12 @@ static int tangent_row(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots
     ns = 0;
     for (int q = 0; q < nv; ++q) {
         if (!is_data[nb[q]]) continue;
-        const double *p = m->pos + 3 * (size_t)nb[q];
+        const double *p = m->pos + 3 * (size_t)nb[q], *nq = vn + 4 * (size_t)nb[q];
         const double d[3] = {p[0] - s[0], p[1] - s[1], p[2] - s[2]};
         const double x = d[0] * t1[0] + d[1] * t1[1] + d[2] * t1[2], y = d[0] * t2[0] + d[1] * t2[1] + d[2] * t2[2];
         const double z = d[0] * nrm[0] + d[1] * nrm[1] + d[2] * nrm[2];
-        double vn[3];
-        const double lv = vertex_normal(m, nb[q], vn);
-        if (!(lv > 0) || vn[0] * nrm[0] + vn[1] * nrm[1] + vn[2] * nrm[2] < TAN_MIN_COS * lv || fabs(z) > hypot(x, y))
+        if (!(nq[3] > 0) || nq[0] * nrm[0] + nq[1] * nrm[1] + nq[2] * nrm[2] < TAN_MIN_COS * nq[3] ||
+            fabs(z) > hypot(x, y))
             continue;
         sv[ns] = nb[q];
         sxy[2 * ns] = x / h;
@@ -627,34 +628,32 @@ static int tangent_row(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots
 
 osdm_status osdm_controlnet_fit_tangent(const osdm_mesh *m, const osdm_atlas *a, const osdm_knots *k,
                                         const unsigned char *is_data, const unsigned char *fit_face,
-                                        osdm_controlnet *cn, int *nfitted, osdm_error *err)
+                                        const double *blend, osdm_controlnet *cn, int *nfitted, osdm_error *err)
 {
     const int n = cn->degree, ncp = cn->ncp, K = n >= 2 ? 6 : 3;
     *nfitted = 0;
     if (!m->pos || ncp == 0 || n < 1) return OSDM_OK;
     int *stamp = malloc(sizeof(int) * (size_t)(m->nv + 1));
+    double *vn = malloc(sizeof(double) * 4 * (size_t)(m->nv + 1));
     int *off = malloc(sizeof(int) * (size_t)(ncp + 1));
     int cap = cn->stencil_offset[ncp] * 8 + 64, len = 0, cur = 0;
     int *idx = malloc(sizeof(int) * (size_t)cap);
     double *w = malloc(sizeof(double) * (size_t)cap);
     osdm_status st = OSDM_OK;
-    if (!stamp || !off || !idx || !w) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-    for (int v = 0; !st && v < m->nv; ++v) stamp[v] = -1;
-    if (off) off[0] = 0;
+    if (!stamp || !vn || !off || !idx || !w) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    if (!st) {
+        for (int v = 0; v < m->nv; ++v) stamp[v] = -1;
+        vertex_normals(m, vn);
+        off[0] = 0;
+    }
     for (int i = 0; i < ncp && !st; ++i) {
         int sv[FIT_MAX_PTS], beta[3];
         double sw[FIT_MAX_PTS];
-        const int t = home_of(m, n, &cn->key[i], beta);
-        int cnt = fit_face[t] ? tangent_row(m, a, k, is_data, cn, i, K, stamp, &cur, sv, sw) : 0;
-        if (cnt > 0) {
-            ++*nfitted;
-        } else { /* the row stays */
-            cnt = cn->stencil_offset[i + 1] - cn->stencil_offset[i];
-            memcpy(sv, cn->stencil_index + cn->stencil_offset[i], sizeof(int) * (size_t)cnt);
-            memcpy(sw, cn->stencil_weight + cn->stencil_offset[i], sizeof(double) * (size_t)cnt);
-        }
-        if (len + cnt > cap) {
-            cap = 2 * (len + cnt);
+        const int t = home_of(m, n, &cn->key[i], beta), r0 = cn->stencil_offset[i], nr = cn->stencil_offset[i + 1] - r0;
+        const double b = blend ? blend[i] : 1.0;
+        const int cnt = fit_face[t] && b > 0 ? tangent_row(m, a, k, is_data, vn, cn, i, K, stamp, &cur, sv, sw) : 0;
+        if (len + cnt + nr > cap) {
+            cap = 2 * (len + cnt + nr);
             int *i2 = realloc(idx, sizeof(int) * (size_t)cap);
             if (i2) idx = i2;
             double *w2 = realloc(w, sizeof(double) * (size_t)cap);
@@ -664,12 +663,31 @@ osdm_status osdm_controlnet_fit_tangent(const osdm_mesh *m, const osdm_atlas *a,
                 break;
             }
         }
-        memcpy(idx + len, sv, sizeof(int) * (size_t)cnt);
-        memcpy(w + len, sw, sizeof(double) * (size_t)cnt);
-        len += cnt;
+        if (cnt == 0) { /* the row stays */
+            memcpy(idx + len, cn->stencil_index + r0, sizeof(int) * (size_t)nr);
+            memcpy(w + len, cn->stencil_weight + r0, sizeof(double) * (size_t)nr);
+            len += nr;
+        } else {
+            ++*nfitted;
+            const int start = len;
+            for (int q = 0; q < cnt; ++q) {
+                idx[len] = sv[q];
+                w[len++] = b < 1 ? b * sw[q] : sw[q];
+            }
+            for (int q = r0; q < r0 + nr && b < 1; ++q) { /* the row as it was, weighted 1 - b */
+                int r = start;
+                while (r < len && idx[r] != cn->stencil_index[q]) ++r;
+                if (r == len) {
+                    idx[len] = cn->stencil_index[q];
+                    w[len++] = 0;
+                }
+                w[r] += (1 - b) * cn->stencil_weight[q];
+            }
+        }
         off[i + 1] = len;
     }
     free(stamp);
+    free(vn);
     if (st) {
         free(off);
         free(idx);

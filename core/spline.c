@@ -76,110 +76,59 @@ static double now_s(void)
 
 static int vertex_stencil(const osdm_spline *s, int v, int *idx, double *w, int cap);
 
-/* Components with a pole: the tangent-plane fit's rows (pole_face: their faces) blended with
- * the Greville rows they replace, beta fit + (1 - beta) Greville, beta rising smoothly (C^2)
- * from 0 at POLE_BLEND_INNER to 1 at POLE_BLEND_OUTER mean edge lengths (of the pole's star)
- * from the nearest pole, measured from the Greville site: the pole's fill keeps the data it
- * was made for, the rest of the surface is as fair as the fit makes it. *nblended: the rows
- * with beta > 0. */
+/* Components with a pole (pole_comp[c] for the domain's components): the weight of each
+ * control point's tangent-plane fit against its Greville row (osdm_controlnet_fit_tangent's
+ * blend), rising smoothly (C^2) from 0 at POLE_BLEND_INNER to 1 at POLE_BLEND_OUTER mean edge
+ * lengths (of the pole's star) from the nearest pole, measured from the Greville site: the
+ * pole's fill keeps the data it was made for, the rest of the surface is as fair as the fit
+ * makes it. 1 on the other components. */
 #define POLE_BLEND_INNER 5.0
 #define POLE_BLEND_OUTER 10.0
-static osdm_status fit_away_from_poles(osdm_spline *s, const osdm_mesh *mesh, const unsigned char *data,
-                                       const unsigned char *pole_face, int *nblended, osdm_error *err)
+static osdm_status pole_blend(const osdm_spline *s, const osdm_mesh *mesh, const unsigned char *pole_comp,
+                              double *blend, osdm_error *err)
 {
-    osdm_controlnet *cn = &s->cn;
+    const osdm_controlnet *cn = &s->cn;
     const osdm_mesh *dm = s->dm;
-    *nblended = 0;
-    if (!dm->pos || !mesh->pos) return OSDM_OK;
-    const int ncp = cn->ncp, ng = cn->stencil_offset[ncp];
-    int *go = malloc(sizeof(int) * (size_t)(ncp + 1)), *gi = malloc(sizeof(int) * (size_t)(ng + 1));
-    double *gw = malloc(sizeof(double) * (size_t)(ng + 1)), *plen = malloc(sizeof(double) * (size_t)(s->npoles + 1));
-    int *no = NULL, *ni = NULL;
-    double *nw = NULL;
-    osdm_status st = OSDM_OK;
-    if (!go || !gi || !gw || !plen) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-    if (!st) { /* the Greville rows, and each pole's mean edge length */
-        memcpy(go, cn->stencil_offset, sizeof(int) * (size_t)(ncp + 1));
-        memcpy(gi, cn->stencil_index, sizeof(int) * (size_t)ng);
-        memcpy(gw, cn->stencil_weight, sizeof(double) * (size_t)ng);
+    double *plen = malloc(sizeof(double) * (size_t)(s->npoles + 1));
+    if (!plen) return osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
+    for (int p = 0; p < s->npoles; ++p) {
+        double sum = 0;
+        int cnt = 0;
+        for (int h = mesh->vert_he[s->pole_vertex[p]], h0 = h; h >= 0;) {
+            sum += osdm_mesh_he_length(mesh, h);
+            ++cnt;
+            h = osdm_he_rotate_ccw(mesh, h);
+            if (h == h0) break;
+        }
+        plen[p] = cnt ? sum / cnt : 0;
+    }
+    for (int i = 0; i < cn->ncp; ++i) {
+        const int r0 = cn->stencil_offset[i], r1 = cn->stencil_offset[i + 1];
+        blend[i] = 1;
+        if (r1 == r0 || !pole_comp[dm->vert_comp[cn->stencil_index[r0]]]) continue;
+        double site[3] = {0, 0, 0}, d = INFINITY;
+        for (int q = r0; q < r1; ++q)
+            for (int c = 0; c < 3; ++c) site[c] += cn->stencil_weight[q] * dm->pos[3 * (size_t)cn->stencil_index[q] + c];
         for (int p = 0; p < s->npoles; ++p) {
-            double sum = 0;
-            int cnt = 0;
-            for (int h = mesh->vert_he[s->pole_vertex[p]], h0 = h; h >= 0;) {
-                sum += osdm_mesh_he_length(mesh, h);
-                ++cnt;
-                h = osdm_he_rotate_ccw(mesh, h);
-                if (h == h0) break;
-            }
-            plen[p] = cnt ? sum / cnt : 0;
+            const double *z = mesh->pos + 3 * (size_t)s->pole_vertex[p];
+            const double e[3] = {site[0] - z[0], site[1] - z[1], site[2] - z[2]};
+            if (plen[p] > 0) d = fmin(d, sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) / plen[p]);
         }
-        int nf = 0;
-        st = osdm_controlnet_fit_tangent(dm, &s->at, &s->kn, data, pole_face, cn, &nf, err);
+        double t = (d - POLE_BLEND_INNER) / (POLE_BLEND_OUTER - POLE_BLEND_INNER);
+        t = t < 0 ? 0 : (t > 1 ? 1 : t);
+        blend[i] = t * t * t * (t * (6 * t - 15) + 10);
     }
-    const int cap = st ? 0 : cn->stencil_offset[ncp] + ng;
-    if (!st) {
-        no = malloc(sizeof(int) * (size_t)(ncp + 1));
-        ni = malloc(sizeof(int) * (size_t)(cap + 1));
-        nw = malloc(sizeof(double) * (size_t)(cap + 1));
-        if (!no || !ni || !nw) st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
-    }
-    if (!st) {
-        int len = 0;
-        no[0] = 0;
-        for (int i = 0; i < ncp; ++i) {
-            double site[3] = {0, 0, 0}, d = INFINITY;
-            for (int q = go[i]; q < go[i + 1]; ++q)
-                for (int c = 0; c < 3; ++c) site[c] += gw[q] * dm->pos[3 * (size_t)gi[q] + c];
-            for (int p = 0; p < s->npoles; ++p) {
-                const double *z = mesh->pos + 3 * (size_t)s->pole_vertex[p];
-                const double e[3] = {site[0] - z[0], site[1] - z[1], site[2] - z[2]};
-                if (plen[p] > 0) d = fmin(d, sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) / plen[p]);
-            }
-            double t = (d - POLE_BLEND_INNER) / (POLE_BLEND_OUTER - POLE_BLEND_INNER);
-            t = t < 0 ? 0 : (t > 1 ? 1 : t);
-            const int a = cn->stencil_offset[i], n = cn->stencil_offset[i + 1] - a;
-            const int same = n == go[i + 1] - go[i] && !memcmp(cn->stencil_index + a, gi + go[i], sizeof(int) * (size_t)n) &&
-                             !memcmp(cn->stencil_weight + a, gw + go[i], sizeof(double) * (size_t)n);
-            const double beta = same ? 0 : t * t * t * (t * (6 * t - 15) + 10); /* rows not refitted stay */
-            const int start = len;
-            if (beta > 0) {
-                ++*nblended;
-                for (int q = cn->stencil_offset[i]; q < cn->stencil_offset[i + 1]; ++q) {
-                    ni[len] = cn->stencil_index[q];
-                    nw[len++] = beta * cn->stencil_weight[q];
-                }
-            }
-            for (int q = go[i]; q < go[i + 1] && beta < 1; ++q) {
-                int r = start;
-                while (r < len && ni[r] != gi[q]) ++r;
-                if (r == len) {
-                    ni[len] = gi[q];
-                    nw[len++] = 0;
-                }
-                nw[r] += (1 - beta) * gw[q];
-            }
-            no[i + 1] = len;
-        }
-        osdm_controlnet_set_stencils(cn, no, ni, nw);
-        no = ni = NULL;
-        nw = NULL;
-    }
-    free(go);
-    free(gi);
-    free(gw);
     free(plen);
-    free(no);
-    free(ni);
-    free(nw);
-    return st;
+    return OSDM_OK;
 }
 
 /* OSDM_CONTROL_FIT: the control net's stencils fitted (controlnet.h) from the domain vertices
  * that carry data of their own (input vertices and their copies, not refinement midpoints or
  * phantoms): by the chart fit on the components without singular points (zeros, cones, poles)
  * and of Euler characteristic >= 0, by the tangent-plane fit on those with zeros of the form
- * or a boundary of negative Euler characteristic; components with a cone of the flat metric or
- * a pole keep Greville points (their fills took fitted positions badly: |H| 200 x the 95th
+ * or a boundary of negative Euler characteristic, and on those with a pole blended into the
+ * Greville points around it (pole_blend); components with a cone of the flat metric keep
+ * Greville points (fills at cones and poles took fitted positions badly: |H| 200 x the 95th
  * percentile in bunny.off's pole fill, where the Greville spline's largest anywhere is 53 x;
  * 8,200 x at fertility.off's 14 pi cone). */
 static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osdm_error *err)
@@ -188,8 +137,10 @@ static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osd
     unsigned char *data = malloc((size_t)dm->nv + 1), *chart = malloc((size_t)dm->nf + 1);
     unsigned char *tangent = malloc((size_t)dm->nf + 1);
     unsigned char *kind_in = calloc((size_t)mesh->ncomp + 1, 1), *kind_dom = calloc((size_t)dm->ncomp + 1, 1);
+    const int blended = s->npoles > 0 && mesh->pos && dm->pos; /* pole_blend measures in 3-D */
+    double *blend = blended ? malloc(sizeof(double) * (size_t)(s->cn.ncp + 1)) : NULL;
     osdm_status st = OSDM_OK;
-    if (!data || !chart || !tangent || !kind_in || !kind_dom)
+    if (!data || !chart || !tangent || !kind_in || !kind_dom || (blended && !blend))
         st = osdm_fail(err, OSDM_ERR_OUT_OF_MEMORY, "out of memory");
     for (int v = 0; !st && v < dm->nv; ++v) {
         int idx[2];
@@ -197,34 +148,35 @@ static osdm_status fit_control_points(osdm_spline *s, const osdm_mesh *mesh, osd
         data[v] = vertex_stencil(s, v, idx, w, 2) == 1;
     }
     if (!st) {
-        /* per input component: 0 chart fit, 1 tangent-plane fit, 2 Greville */
+        /* per input component: 0 chart fit, 1 tangent-plane fit, 2 Greville, 3 tangent-plane fit
+         * away from the pole */
         for (int i = 0; i < s->h.nsing; ++i) kind_in[s->h.sing[i].component] = 1;
         /* a boundary of negative Euler characteristic carries its curvature on the boundary:
          * the flat development overlaps itself there */
         for (int c = 0; c < mesh->ncomp; ++c)
             if (2 - 2 * mesh->comp[c].genus - mesh->comp[c].boundary_loops < 0) kind_in[c] = 1;
         for (int i = 0; i < s->ncones; ++i) kind_in[s->cones[i].component] = 2;
-        for (int i = 0; i < s->npoles; ++i) kind_in[mesh->vert_comp[s->pole_vertex[i]]] = 3;
+        for (int i = 0; i < s->npoles; ++i) kind_in[mesh->vert_comp[s->pole_vertex[i]]] = blended ? 3 : 2;
         for (int f = 0; f < mesh->nf && f < dm->nf; ++f) kind_dom[dm->tri_comp[f]] = kind_in[mesh->tri_comp[f]];
         for (int f = 0; f < dm->nf; ++f) {
             chart[f] = kind_dom[dm->tri_comp[f]] == 0;
-            tangent[f] = kind_dom[dm->tri_comp[f]] == 1;
+            tangent[f] = kind_dom[dm->tri_comp[f]] == 1 || kind_dom[dm->tri_comp[f]] == 3;
         }
         st = osdm_controlnet_fit(dm, &s->at, &s->kn, data, chart, &s->cn, &s->control_fitted, err);
     }
-    int nt = 0;
-    if (!st) st = osdm_controlnet_fit_tangent(dm, &s->at, &s->kn, data, tangent, &s->cn, &nt, err);
-    s->control_fitted += nt;
-    if (!st && s->npoles > 0) {
-        for (int f = 0; f < dm->nf; ++f) tangent[f] = kind_dom[dm->tri_comp[f]] == 3;
-        st = fit_away_from_poles(s, mesh, data, tangent, &nt, err);
-        s->control_fitted += nt;
+    if (!st && blend) {
+        for (int c = 0; c < dm->ncomp; ++c) kind_dom[c] = kind_dom[c] == 3;
+        st = pole_blend(s, mesh, kind_dom, blend, err);
     }
+    int nt = 0;
+    if (!st) st = osdm_controlnet_fit_tangent(dm, &s->at, &s->kn, data, tangent, blend, &s->cn, &nt, err);
+    s->control_fitted += nt;
     free(data);
     free(chart);
     free(tangent);
     free(kind_in);
     free(kind_dom);
+    free(blend);
     return st;
 }
 
