@@ -51,10 +51,11 @@ static curv_figures curvature(st_spline *c, int G)
     return r;
 }
 
-static void build(st_spline *c, osdm_mesh *m, osdm_control_kind kind)
+static void build(st_spline *c, osdm_mesh *m, osdm_atlas_kind atlas, osdm_control_kind kind)
 {
     osdm_spline_options o;
     osdm_spline_options_default(&o);
+    o.atlas = atlas;
     o.control_points = kind;
     assert_int_equal(st_build_opts(c, m, &o), 0);
 }
@@ -94,8 +95,8 @@ static void check_fair(const char *name, double p99, double max, double peak, in
     osdm_mesh *m = st_load_shared(name);
     assert_non_null(m);
     st_spline g, f;
-    build(&g, m, OSDM_CONTROL_GREVILLE);
-    build(&f, m, OSDM_CONTROL_FIT);
+    build(&g, m, OSDM_ATLAS_AUTO, OSDM_CONTROL_GREVILLE);
+    build(&f, m, OSDM_ATLAS_AUTO, OSDM_CONTROL_FIT);
     osdm_spline_info in;
     osdm_spline_get_info(f.s, &in);
     assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
@@ -155,15 +156,6 @@ static void test_3holes_is_fair(void **state)
     check_fair("3holes.off", 0.35, 0.6, 25, 4);
 }
 
-static void build_atlas(st_spline *c, osdm_mesh *m, osdm_atlas_kind atlas, osdm_control_kind kind)
-{
-    osdm_spline_options o;
-    osdm_spline_options_default(&o);
-    o.atlas = atlas;
-    o.control_points = kind;
-    assert_int_equal(st_build_opts(c, m, &o), 0);
-}
-
 /* A component with a cone of the flat metric keeps the Greville stencils, entry for entry. */
 static void test_cones_keep_greville(void **state)
 {
@@ -171,8 +163,8 @@ static void test_cones_keep_greville(void **state)
     osdm_mesh *m = st_load_shared("eight.off");
     assert_non_null(m);
     st_spline g, f;
-    build_atlas(&g, m, OSDM_ATLAS_CONE, OSDM_CONTROL_GREVILLE); /* one cone of 6 pi */
-    build_atlas(&f, m, OSDM_ATLAS_CONE, OSDM_CONTROL_FIT);
+    build(&g, m, OSDM_ATLAS_CONE, OSDM_CONTROL_GREVILLE); /* one cone of 6 pi */
+    build(&f, m, OSDM_ATLAS_CONE, OSDM_CONTROL_FIT);
     osdm_spline_info in;
     osdm_spline_get_info(f.s, &in);
     assert_int_equal(in.control_kind, OSDM_CONTROL_FIT);
@@ -192,8 +184,8 @@ static void test_pole_keeps_greville_near_it(void **state)
     osdm_mesh *m = st_load_shared("decimated-knight.off");
     assert_non_null(m);
     st_spline g, f;
-    build_atlas(&g, m, OSDM_ATLAS_AUTO, OSDM_CONTROL_GREVILLE);
-    build_atlas(&f, m, OSDM_ATLAS_AUTO, OSDM_CONTROL_FIT);
+    build(&g, m, OSDM_ATLAS_AUTO, OSDM_CONTROL_GREVILLE);
+    build(&f, m, OSDM_ATLAS_AUTO, OSDM_CONTROL_FIT);
     check_sums(f.s);
     const int pv = osdm_spline_singular_point_at(f.s, 0).vertex;
     const double *pos = osdm_mesh_positions(m), *z = pos + 3 * (size_t)pv;
@@ -247,7 +239,7 @@ static void test_saved_keeps_kind(void **state)
     osdm_mesh *m = st_load_shared("torus.off");
     assert_non_null(m);
     st_spline f;
-    build(&f, m, OSDM_CONTROL_FIT);
+    build(&f, m, OSDM_ATLAS_AUTO, OSDM_CONTROL_FIT);
     void *buf = NULL;
     size_t size = 0;
     osdm_error err;
